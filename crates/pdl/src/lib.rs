@@ -15,12 +15,14 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod arm;
 pub mod ast;
 pub mod check;
 pub mod diag;
 pub mod lexer;
 pub mod lsv;
 mod parser;
+pub mod run;
 pub mod tables;
 pub mod types;
 

@@ -1,0 +1,169 @@
+//! What a run of a program gives: the events of its timeline, the text it wrote, the planned
+//! trajectory and, when it stopped early, the runtime error. The interpreter fills a
+//! [`RunResult`]; `soave run`, the Python API and the report read it.
+//!
+//! Every [`Event`] serialises to one object of `timeline.json`: `time` [s], `kind`, `line`
+//! (1-based) and the fields of its kind.
+
+use crate::diag::Diagnostic;
+use serde::Serialize;
+
+/// The value of a port: digital ports are booleans, analog ports numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum IoValue {
+    /// `$DIN`, `$DOUT`, … : ON/OFF.
+    Bool(bool),
+    /// `$AIN`, `$AOUT`: a number.
+    Number(f64),
+}
+
+/// A hand action.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HandActionKind {
+    /// `OPEN HAND n`.
+    Open,
+    /// `CLOSE HAND n`.
+    Close,
+    /// `RELAX HAND n`.
+    Relax,
+}
+
+/// What happened, with the fields of its kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum EventKind {
+    /// A move: when it starts and ends [s] and the destination variable's name.
+    Move {
+        /// Start [s].
+        start: f64,
+        /// End [s] (the end of its blend when it blends into the next move).
+        end: f64,
+        /// The destination variable (`riposo`), or `None` for an expression.
+        target: Option<String>,
+    },
+    /// An output port set by the program.
+    Output {
+        /// As written in PDL2: `$DOUT[3]`.
+        port: String,
+        /// The value written.
+        value: IoValue,
+    },
+    /// An input port changed by the I/O scenario (the line of the statement that was running
+    /// or waiting then).
+    Input {
+        /// As written in PDL2: `$DIN[1]`.
+        port: String,
+        /// The new value.
+        value: IoValue,
+    },
+    /// A hand opened or closed.
+    Hand {
+        /// The hand's number.
+        hand: i64,
+        /// What it did.
+        action: HandActionKind,
+    },
+    /// A `WAIT FOR` or `DELAY` (or a MOVE blocked on a full queue): from `start` to `end` [s].
+    Wait {
+        /// Start [s].
+        start: f64,
+        /// End [s].
+        end: f64,
+    },
+    /// Text written by `WRITE` (to LUN_CRT or LUN_TP).
+    Write {
+        /// The text, `NL` as a newline.
+        text: String,
+    },
+}
+
+/// One event of the timeline.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Event {
+    /// When [s from program start].
+    pub time: f64,
+    /// The statement's line (1-based).
+    pub line: u32,
+    /// What happened.
+    #[serde(flatten)]
+    pub kind: EventKind,
+}
+
+/// The outcome of a run.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// The robot's name.
+    pub robot: String,
+    /// The whole joint trajectory with its certificate (`None` when nothing moved).
+    pub motion: Option<soave_motion::Motion>,
+    /// Every event, in time order (ties in execution order).
+    pub timeline: Vec<Event>,
+    /// Everything written to LUN_CRT (standard output of `soave run`).
+    pub output: String,
+    /// The number of moves queued.
+    pub moves: usize,
+    /// When each cycle of a `BEGIN CYCLE` program started [s] (one entry for a program that
+    /// runs once: 0).
+    pub cycle_starts: Vec<f64>,
+    /// When the program ended or stopped [s] (every motion finished).
+    pub end_time: f64,
+    /// The runtime error that stopped the run (spec §12 R-codes), with its statement's place;
+    /// `None` for a run that completed. What was computed up to it is still here.
+    pub error: Option<Diagnostic>,
+}
+
+impl RunResult {
+    /// Whether the run completed without a runtime error.
+    #[must_use]
+    pub fn completed(&self) -> bool {
+        self.error.is_none()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn events_serialise_as_timeline_json_objects() {
+        let e = Event {
+            time: 1.5,
+            line: 12,
+            kind: EventKind::Move {
+                start: 1.5,
+                end: 2.25,
+                target: Some("riposo".into()),
+            },
+        };
+        assert_eq!(
+            serde_json::to_string(&e).unwrap(),
+            r#"{"time":1.5,"line":12,"kind":"move","start":1.5,"end":2.25,"target":"riposo"}"#
+        );
+        let o = Event {
+            time: 0.0,
+            line: 3,
+            kind: EventKind::Output {
+                port: "$DOUT[3]".into(),
+                value: IoValue::Bool(true),
+            },
+        };
+        assert_eq!(
+            serde_json::to_string(&o).unwrap(),
+            r#"{"time":0.0,"line":3,"kind":"output","port":"$DOUT[3]","value":true}"#
+        );
+        let h = Event {
+            time: 2.0,
+            line: 4,
+            kind: EventKind::Hand {
+                hand: 1,
+                action: HandActionKind::Open,
+            },
+        };
+        assert_eq!(
+            serde_json::to_string(&h).unwrap(),
+            r#"{"time":2.0,"line":4,"kind":"hand","hand":1,"action":"open"}"#
+        );
+    }
+}
