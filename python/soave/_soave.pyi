@@ -455,6 +455,42 @@ class Program:
         fly_distance: Optional[float] = None,
     ) -> int:
         """Circular move of the tool through the point `via` [m] to a pose; options as linear_to."""
+    @property
+    def frames(self) -> dict[str, FloatArray]:
+        """The frames in force for the next move: base, tool, uframe (4 x 4 each);
+        uframe @ p = base @ FK(q) @ tool."""
+    def set_frames(
+        self,
+        *,
+        base: Optional[PoseLike] = None,
+        tool: Optional[PoseLike] = None,
+        uframe: Optional[PoseLike] = None,
+    ) -> None:
+        """Sets $BASE, $TOOL, $UFRAME for the moves added from now on (None keeps one)."""
+    @property
+    def current_pose(self) -> FloatArray:
+        """The current tool's TCP where the program stands, in the current user frame (4 x 4)."""
+    def move_to(self, pose: PoseLike, *, path: str = "joint", **options: Any) -> int:
+        """Move to a pose in the user frame: path='joint' (nearest IK solution; joint_to's
+        options) or path='linear' (linear_to's options); fly / fly_distance for either."""
+    def translate(
+        self, by: ArrayLike, frame: str = "base", *, path: str = "joint", **options: Any
+    ) -> int:
+        """Translates the TCP by `by` [m] in the axes of 'base', 'tool' or 'user'."""
+    def rotate(
+        self,
+        axis: ArrayLike,
+        angle: float,
+        frame: str = "tool",
+        *,
+        path: str = "joint",
+        **options: Any,
+    ) -> int:
+        """Rotates the tool by `angle` [rad] about `axis` (axes of `frame`) through the TCP."""
+    def near(self, pose: PoseLike, distance: float, *, path: str = "joint", **options: Any) -> int:
+        """Move to `pose` (user frame) backed off by `distance` [m] along its tool z."""
+    def away(self, distance: float, *, path: str = "joint", **options: Any) -> int:
+        """Backs the TCP off by `distance` [m] along the current tool z."""
     def dwell(self, seconds: float) -> int: ...
     def plan(self) -> Motion: ...
 

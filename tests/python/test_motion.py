@@ -226,3 +226,108 @@ def test_cartesian_moves_in_a_program():
     with pytest.raises(soave.SoaveError, match="move 2: the target is unreachable"):
         p.linear_to([3.0, 0, 0.5, 0, 0, 0], **lim)
     assert len(p) == 2
+
+
+def _rot(axis, angle):
+    """Rodrigues: the rotation by angle about axis (a 3 x 3 matrix)."""
+    k = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+def _pose(xyz, axis=(0, 0, 1), angle=0.0):
+    T = np.eye(4)
+    T[:3, :3] = _rot(axis, angle)
+    T[:3, 3] = xyz
+    return T
+
+
+def _user_pose(robot, frames, q):
+    """uframe^-1 base FK(q) tool, by the robot's own forward kinematics with the frames set."""
+    r = robot.with_base(frames["base"]).with_tool(frames["tool"])
+    return np.linalg.inv(frames["uframe"]) @ r.fk(q)
+
+
+CART = dict(linear_speed=0.3, linear_acceleration=1.5, angular_speed=1.0, angular_acceleration=4.0)
+
+
+def test_frames_and_relative_moves_in_a_program():
+    robot = soave.Robot.builtin("puma560")
+    q0 = np.array([0.0, 0.6, -2.4, 0.0, 0.8, 0.0])
+    p = soave.Program(robot, q0)
+    tool_a = _pose([0.01, 0.0, 0.12], (1, 0, 0), 0.2)
+    uframe = _pose([0.3, -0.2, 0.1], (0.2, -0.1, 1.0), 0.7)
+    p.set_frames(tool=tool_a, uframe=uframe)
+    f = p.frames
+    np.testing.assert_allclose(f["tool"], tool_a, atol=1e-15)
+    np.testing.assert_allclose(f["uframe"], uframe, atol=1e-15)
+    here = p.current_pose
+    np.testing.assert_allclose(here, _user_pose(robot, f, q0), atol=1e-12)
+
+    # a linear move to a target in the user frame
+    target = here.copy()
+    target[:3, 3] += [0.0, 0.05, 0.02]
+    p.linear_to(target, **CART)
+    np.testing.assert_allclose(_user_pose(robot, f, p.current), target, atol=1e-9)
+    # translate 3 cm along the tool's z, as a joint move
+    want = target @ _pose([0.0, 0.0, 0.03])
+    p.translate([0.0, 0.0, 0.03], "tool", speed=50)
+    np.testing.assert_allclose(_user_pose(robot, f, p.current), want, atol=1e-9)
+    # rotate 0.2 rad about the user frame's x through the TCP, linearly
+    w = uframe @ want  # world
+    w2 = w.copy()
+    w2[:3, :3] = _rot(uframe[:3, :3] @ [1, 0, 0], 0.2) @ w[:3, :3]
+    p.rotate([1, 0, 0], 0.2, "user", path="linear", **CART)
+    np.testing.assert_allclose(uframe @ _user_pose(robot, f, p.current), w2, atol=1e-9)
+
+    # change the tool mid-program: the next moves use the new TCP
+    tool_b = _pose([0.0, -0.02, 0.06], (0, 1, 0), -0.15)
+    p.set_frames(tool=tool_b)
+    fb = p.frames
+    np.testing.assert_allclose(fb["uframe"], uframe, atol=1e-15)  # kept
+    nt = p.current_pose
+    np.testing.assert_allclose(nt, _user_pose(robot, fb, p.current), atol=1e-12)
+    goal = nt.copy()
+    goal[:3, 3] += [0.03, 0.0, -0.02]
+    p.near(goal, 0.02, path="linear", fly_distance=0.005, **CART)
+    back = goal @ _pose([0.0, 0.0, -0.02])
+    np.testing.assert_allclose(_user_pose(robot, fb, p.current), back, atol=1e-9)
+    p.move_to(goal, path="linear", **CART)
+    p.away(0.04)
+    np.testing.assert_allclose(
+        _user_pose(robot, fb, p.current), goal @ _pose([0.0, 0.0, -0.04]), atol=1e-9
+    )
+    m = p.plan()
+    assert len(m) == 6
+    assert len(m.blends()) == 1
+    assert m.certificate()["velocity_use"].max() <= 1 + 1e-9
+    # the end joints reach the last pose; Motion.tcp reports the tool in force (world frame)
+    q_end = m.eval(m.duration)["q"]
+    np.testing.assert_allclose(q_end, p.current, atol=1e-9)
+    pose_end, _ = m.tcp(m.duration)
+    np.testing.assert_allclose(pose_end, uframe @ goal @ _pose([0.0, 0.0, -0.04]), atol=1e-9)
+    mv = m.moves()
+    pose_0, _ = m.tcp(mv[0]["end"])  # end of the first move, tool a
+    np.testing.assert_allclose(pose_0, uframe @ target, atol=1e-9)
+
+
+def test_frame_and_relative_errors_name_the_parameter():
+    robot = soave.Robot.builtin("puma560")
+    p = soave.Program(robot, np.array([0.0, 0.6, -2.4, 0.0, 0.8, 0.0]))
+    bad = np.eye(4)
+    bad[1, 3] = np.nan
+    with pytest.raises(soave.InvalidInputError, match="tool"):
+        p.set_frames(tool=bad)
+    with pytest.raises(soave.InvalidInputError, match="frame"):
+        p.translate([0, 0, 0.01], "world")
+    with pytest.raises(soave.InvalidInputError, match="path"):
+        p.away(0.01, path="circular")
+    with pytest.raises(soave.InvalidInputError, match="linear_speed"):
+        p.away(0.01, path="linear")
+    with pytest.raises(soave.InvalidInputError, match="speed"):
+        p.away(0.01, path="linear", speed=50, **CART)
+    with pytest.raises(soave.InfeasibleError, match="^move 0:.*axis"):
+        p.rotate([0, 0, 0], 0.1)
+    with pytest.raises(soave.InfeasibleError, match="^move 0:.*unreachable"):
+        p.translate([5.0, 0.0, 0.0])
+    assert len(p) == 0

@@ -167,6 +167,33 @@ fn back_off(name: &str, pose: &Transform, distance: f64) -> Result<Transform> {
     ))
 }
 
+/// Checks that `t` is a finite rigid transform with a proper rotation (`|R^T R - I| <= 1e-9`,
+/// `det R > 0`); the error names `name`.
+///
+/// # Errors
+/// [`Error::InvalidInput`] naming `name`.
+pub fn check_transform(name: &str, t: &Transform) -> Result<()> {
+    let m = t.to_homogeneous();
+    if let Some(x) = m.iter().find(|x| !x.is_finite()) {
+        return Err(Error::invalid(name, x, "every element must be finite"));
+    }
+    let r = t.rotation.matrix();
+    let err = (r.transpose() * r - nalgebra::Matrix3::identity())
+        .abs()
+        .max();
+    if err > 1e-9 || r.determinant() < 0.0 {
+        return Err(Error::invalid(
+            name,
+            format!(
+                "a rotation with |R^T R - I| = {err:.3e}, det = {:.6}",
+                r.determinant()
+            ),
+            "must be a proper rotation (|R^T R - I| <= 1e-9, det > 0)",
+        ));
+    }
+    Ok(())
+}
+
 fn finite3(name: &str, v: &Vector3<f64>, unit: &str) -> Result<()> {
     for (i, c) in v.iter().enumerate() {
         if !c.is_finite() {

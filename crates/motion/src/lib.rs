@@ -29,8 +29,9 @@ pub mod segment;
 mod window;
 
 pub use error::{Error, Result};
+pub use frames::{Frames, RelativeTo};
 pub use joint::{Dwell, JointLimitsView, JointMove};
 pub use motion::{BlendTiming, Certificate, Motion, MotionSamples, MoveTiming, Slowdown};
 pub use profile::{Profile, ProfileKind};
-pub use program::{End, MoveOptions, Program};
+pub use program::{End, MoveOptions, Path, Program};
 pub use segment::{JointState, Segment, Workspace};

@@ -329,7 +329,7 @@ impl Motion {
         }
         crate::segment::check_state(out, self.model.dof())?;
         let t = t.clamp(0.0, self.duration);
-        let k = self.piece_starts.partition_point(|&s| s <= t).max(1) - 1;
+        let k = self.piece_at(t);
         match self.pieces[k] {
             Piece::Solo(i) => self.steps[i]
                 .eval(self.scales[i], t - self.starts[i], ws, out)
@@ -352,8 +352,10 @@ impl Motion {
         }
     }
 
-    /// The tool pose (world frame) and twist (linear [m/s], angular [rad/s], world axes) at
-    /// `t`; `state` receives the joint state. Allocates nothing.
+    /// The pose (world frame) and twist (linear [m/s], angular [rad/s], world axes) at `t` of
+    /// the TCP of the tool in force for the move that runs at `t` (in a blend: of the move
+    /// blending out, whose tool `FlyDistance` bounds); `state` receives the joint state.
+    /// Allocates nothing.
     ///
     /// # Errors
     /// As [`Motion::eval`].
@@ -364,8 +366,17 @@ impl Motion {
         state: &mut JointState,
     ) -> Result<(Transform, [f64; 6])> {
         self.eval(t, ws, state)?;
-        let pose = soave_robot::forward_kinematics(&self.model, &mut ws.data, &state.q)?;
-        Ok((pose, twist(&self.model, &ws.data, &state.qd)))
+        // The tool and base of the move that runs at t (of the move blending out, in a blend).
+        let k = self.piece_at(t.clamp(0.0, self.duration));
+        let (Piece::Solo(i) | Piece::Blend(i)) = self.pieces[k];
+        let kin = &self.steps[i].kin;
+        let pose = soave_robot::forward_kinematics(kin, &mut ws.data, &state.q)?;
+        Ok((pose, twist(kin, &ws.data, &state.qd)))
+    }
+
+    /// The index of the piece that runs at `t` (in `[0, duration]`).
+    fn piece_at(&self, t: f64) -> usize {
+        self.piece_starts.partition_point(|&s| s <= t).max(1) - 1
     }
 
     /// Samples every `period` [s] from 0, the last sample exactly at the end.

@@ -17,6 +17,7 @@
 
 use crate::cartesian::{CartesianMove, CartesianOptions};
 use crate::error::{Error, Result};
+use crate::frames::{self, Frames, RelativeTo};
 use crate::joint::{Dwell, JointLimitsView, JointMove};
 use crate::motion::{Motion, Piece, Slowdown};
 use crate::profile::ProfileKind;
@@ -186,6 +187,9 @@ pub(crate) struct Step {
     pub end: End,
     pub qi: Vec<f64>,
     pub qf: Vec<f64>,
+    /// The arm with the `$BASE` and `$TOOL` in force for this move: its TCP is the one the
+    /// move interpolates and the one [`Motion::tcp`] reports while it runs.
+    pub kin: Arc<Model>,
 }
 
 impl Step {
@@ -219,10 +223,28 @@ impl Step {
     }
 }
 
+/// How a move of [`Program::move_to`] and the relative moves reaches its target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Path {
+    /// A joint move (straight in joint space) to the inverse kinematics solution nearest the
+    /// joints where the program stands.
+    Joint(MoveOptions),
+    /// A linear move of the TCP, ending as the [`End`] says.
+    Linear(CartesianOptions, End),
+}
+
 /// A program of moves for one arm, planned into a [`Motion`].
+///
+/// Frames (see [`Frames`]): `uframe * p = base * FK(q) * tool`, where `p` is the TCP pose
+/// written in the user frame, `FK(q)` the flange in the robot's root frame. The frames can be
+/// changed between moves ([`Program::set_frames`]); each move keeps the frames in force when it
+/// was added. Targets are written in the user frame.
 #[derive(Debug)]
 pub struct Program {
     model: Arc<Model>,
+    /// `model` with the base and tool of `frames`: the kinematics of the next move.
+    kin: Arc<Model>,
+    frames: Frames,
     q0: Vec<f64>,
     steps: Vec<Arc<Step>>,
     period: f64,
@@ -254,6 +276,8 @@ impl Program {
         })?;
         let ws = Workspace::new(&model);
         Ok(Self {
+            kin: Arc::clone(&model),
+            frames: Frames::of(&model),
             model,
             q0: q0.to_vec(),
             steps: Vec::new(),
@@ -262,10 +286,91 @@ impl Program {
         })
     }
 
-    /// The arm.
+    /// The arm as given to [`Program::new`]: its joint limits and its dynamics (gravity
+    /// through its own base) are the certificate's, whatever frames are set later.
     #[must_use]
     pub fn model(&self) -> &Model {
         &self.model
+    }
+
+    /// The frames in force for the next move.
+    #[must_use]
+    pub fn frames(&self) -> &Frames {
+        &self.frames
+    }
+
+    /// Sets `$BASE`, `$TOOL` and `$UFRAME` for the moves added from now on (those added before
+    /// keep theirs).
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming the frame for a non-finite element or a rotation that is
+    /// not proper (`|R^T R - I| > 1e-9` or `det R < 0`).
+    pub fn set_frames(&mut self, frames: &Frames) -> Result<()> {
+        for (name, t) in [
+            ("base", &frames.base),
+            ("tool", &frames.tool),
+            ("uframe", &frames.uframe),
+        ] {
+            frames::check_transform(name, t)?;
+        }
+        if frames.base != *self.kin.base() || frames.tool != *self.kin.tool() {
+            let mut m = (*self.model).clone();
+            frames.apply(&mut m);
+            self.kin = Arc::new(m);
+        }
+        self.frames = *frames;
+        Ok(())
+    }
+
+    /// Sets `$TOOL` (the tool frame in the flange) for the moves added from now on.
+    ///
+    /// # Errors
+    /// As [`Program::set_frames`].
+    pub fn set_tool(&mut self, tool: &Transform) -> Result<()> {
+        let f = Frames {
+            tool: *tool,
+            ..self.frames
+        };
+        self.set_frames(&f)
+    }
+
+    /// Sets `$BASE` (the robot's root in the world) for the moves added from now on.
+    ///
+    /// # Errors
+    /// As [`Program::set_frames`].
+    pub fn set_base(&mut self, base: &Transform) -> Result<()> {
+        let f = Frames {
+            base: *base,
+            ..self.frames
+        };
+        self.set_frames(&f)
+    }
+
+    /// Sets `$UFRAME` (the user frame in the world) for the moves added from now on.
+    ///
+    /// # Errors
+    /// As [`Program::set_frames`].
+    pub fn set_uframe(&mut self, uframe: &Transform) -> Result<()> {
+        let f = Frames {
+            uframe: *uframe,
+            ..self.frames
+        };
+        self.set_frames(&f)
+    }
+
+    /// The pose of the current tool's TCP where the program stands, in the current user frame:
+    /// `uframe^-1 * base * FK(q) * tool`.
+    ///
+    /// # Errors
+    /// None in practice (the joints were checked when the moves were added); a robot error
+    /// otherwise.
+    pub fn current_pose(&self) -> Result<Transform> {
+        Ok(self.frames.to_user(&self.world_pose()?))
+    }
+
+    /// The current tool's TCP in the world where the program stands.
+    fn world_pose(&self) -> Result<Transform> {
+        Ok(soave_robot::tool_pose(&self.kin, self.current())?)
     }
 
     /// The arm, shared (for the constructors of other segments, which keep it).
@@ -325,9 +430,9 @@ impl Program {
         self.add_joint(qf, opts).map_err(|e| e.in_move(index))
     }
 
-    /// Adds a joint move to the tool pose `pose` (world frame): the inverse kinematics
-    /// solution with configuration `config` when given, otherwise the one nearest the joints
-    /// where the program stands.
+    /// Adds a joint move to the tool pose `pose` (the TCP of the current tool, written in the
+    /// current user frame): the inverse kinematics solution with configuration `config` when
+    /// given, otherwise the one nearest the joints where the program stands.
     ///
     /// # Errors
     /// As [`Program::joint_to`]; an unreachable pose names this move.
@@ -337,12 +442,22 @@ impl Program {
         config: Option<&Configuration>,
         opts: &MoveOptions,
     ) -> Result<usize> {
+        let world = self.frames.to_world(pose);
+        self.joint_to_world(&world, config, opts)
+    }
+
+    fn joint_to_world(
+        &mut self,
+        world: &Transform,
+        config: Option<&Configuration>,
+        opts: &MoveOptions,
+    ) -> Result<usize> {
         let index = self.steps.len();
         let q = match config {
-            Some(c) => soave_robot::ik_config(&self.model, pose, c).map(|q| q.to_vec()),
-            None => soave_robot::ik_nearest(&self.model, pose, self.current()),
+            Some(c) => soave_robot::ik_config(&self.kin, world, c).map(|q| q.to_vec()),
+            None => soave_robot::ik_nearest(&self.kin, world, self.current()),
         }
-        .map_err(|e| Error::at_move(index, format!("target unreachable: {e}"), None))?;
+        .map_err(|e| Error::at_move(index, format!("target unreachable: {e}"), Some(1.0)))?;
         self.add_joint(q, opts).map_err(|e| e.in_move(index))
     }
 
@@ -368,12 +483,14 @@ impl Program {
             end: opts.end,
             qi,
             qf,
+            kin: Arc::clone(&self.kin),
         }));
         Ok(self.steps.len() - 1)
     }
 
-    /// Adds a linear move of the tool to `target` (world pose of the tool frame), planned by
-    /// [`CartesianMove::linear`] from where the program stands, ending as `end` says.
+    /// Adds a linear move of the current tool's TCP to `target` (written in the current user
+    /// frame), planned by [`CartesianMove::linear`] from where the program stands, ending as
+    /// `end` says.
     ///
     /// # Errors
     /// As [`CartesianMove::linear`] and [`Program::push`], naming this move.
@@ -383,14 +500,115 @@ impl Program {
         options: &CartesianOptions,
         end: End,
     ) -> Result<usize> {
+        let world = self.frames.to_world(target);
+        self.linear_to_world(&world, options, end)
+    }
+
+    fn linear_to_world(
+        &mut self,
+        world: &Transform,
+        options: &CartesianOptions,
+        end: End,
+    ) -> Result<usize> {
         let index = self.steps.len();
-        let mv = CartesianMove::linear(&self.model, index, self.current(), target, options)
+        let mv = CartesianMove::linear(&self.kin, index, self.current(), world, options)
             .map_err(|e| e.in_move(index))?;
         self.push(Box::new(mv), end)
     }
 
-    /// Adds a circular move of the tool through `via` [m, world] to `target`, planned by
-    /// [`CartesianMove::circular`] from where the program stands.
+    /// Adds a move to the world pose `world` along `path`.
+    fn move_to_world(&mut self, world: &Transform, path: &Path) -> Result<usize> {
+        match path {
+            Path::Joint(o) => self.joint_to_world(world, None, o),
+            Path::Linear(o, end) => self.linear_to_world(world, o, *end),
+        }
+    }
+
+    /// Adds a move of the current tool's TCP to `target` (current user frame) along `path`:
+    /// [`Program::joint_to_pose`] with the nearest solution, or [`Program::linear_to`].
+    ///
+    /// # Errors
+    /// As those.
+    pub fn move_to(&mut self, target: &Transform, path: &Path) -> Result<usize> {
+        let world = self.frames.to_world(target);
+        self.move_to_world(&world, path)
+    }
+
+    /// Adds a move that translates the TCP by `by` [m], a vector in the axes of `frame` (the
+    /// base, the current tool at the pose where the program stands, or the user frame); the
+    /// orientation is kept: `p' = p + R_frame by`.
+    ///
+    /// # Errors
+    /// [`Error::Move`] naming this move for a non-finite `by`, and as [`Program::move_to`].
+    pub fn translate(
+        &mut self,
+        by: &Vector3<f64>,
+        frame: RelativeTo,
+        path: &Path,
+    ) -> Result<usize> {
+        let index = self.steps.len();
+        let here = self.world_pose().map_err(|e| e.in_move(index))?;
+        let world = self
+            .frames
+            .translated(&here, by, frame)
+            .map_err(|e| e.in_move(index))?;
+        self.move_to_world(&world, path)
+    }
+
+    /// Adds a move that rotates the tool by `angle` [rad] about the axis `axis` (in the axes
+    /// of `frame`) through the TCP; the TCP's position is kept: `R' = Rot(R_frame axis, angle)
+    /// R`.
+    ///
+    /// # Errors
+    /// [`Error::Move`] naming this move for a non-finite or zero axis or a non-finite angle,
+    /// and as [`Program::move_to`].
+    pub fn rotate(
+        &mut self,
+        axis: &Vector3<f64>,
+        angle: f64,
+        frame: RelativeTo,
+        path: &Path,
+    ) -> Result<usize> {
+        let index = self.steps.len();
+        let here = self.world_pose().map_err(|e| e.in_move(index))?;
+        let world = self
+            .frames
+            .rotated(&here, axis, angle, frame)
+            .map_err(|e| e.in_move(index))?;
+        self.move_to_world(&world, path)
+    }
+
+    /// Adds a move to `target` (current user frame) backed off by `distance` [m] along the
+    /// target's approach axis (its tool z): `p' = p - distance z_target` (PDL2's `NEAR target
+    /// BY distance`; a positive distance stops short of the target).
+    ///
+    /// # Errors
+    /// [`Error::Move`] naming this move for a non-finite distance, and as
+    /// [`Program::move_to`].
+    pub fn near(&mut self, target: &Transform, distance: f64, path: &Path) -> Result<usize> {
+        let index = self.steps.len();
+        let world =
+            frames::near(&self.frames.to_world(target), distance).map_err(|e| e.in_move(index))?;
+        self.move_to_world(&world, path)
+    }
+
+    /// Adds a move that backs the TCP off by `distance` [m] from where the program stands,
+    /// along the current approach axis (the tool's z): `p' = p - distance z` (PDL2's `AWAY
+    /// distance`).
+    ///
+    /// # Errors
+    /// [`Error::Move`] naming this move for a non-finite distance, and as
+    /// [`Program::move_to`].
+    pub fn away(&mut self, distance: f64, path: &Path) -> Result<usize> {
+        let index = self.steps.len();
+        let here = self.world_pose().map_err(|e| e.in_move(index))?;
+        let world = frames::away(&here, distance).map_err(|e| e.in_move(index))?;
+        self.move_to_world(&world, path)
+    }
+
+    /// Adds a circular move of the current tool's TCP through `via` [m] to `target`, both
+    /// written in the current user frame, planned by [`CartesianMove::circular`] from where the
+    /// program stands.
     ///
     /// # Errors
     /// As [`CartesianMove::circular`] and [`Program::push`], naming this move.
@@ -402,8 +620,17 @@ impl Program {
         end: End,
     ) -> Result<usize> {
         let index = self.steps.len();
-        let mv = CartesianMove::circular(&self.model, index, self.current(), via, target, options)
-            .map_err(|e| e.in_move(index))?;
+        let via = self.frames.uframe * soave_robot::nalgebra::Point3::from(*via);
+        let target = self.frames.to_world(target);
+        let mv = CartesianMove::circular(
+            &self.kin,
+            index,
+            self.current(),
+            &via.coords,
+            &target,
+            options,
+        )
+        .map_err(|e| e.in_move(index))?;
         self.push(Box::new(mv), end)
     }
 
@@ -420,6 +647,7 @@ impl Program {
             end: End::Fine,
             qi: q.clone(),
             qf: q,
+            kin: Arc::clone(&self.kin),
         }));
         Ok(index)
     }
@@ -488,6 +716,7 @@ impl Program {
             end,
             qi,
             qf: s.q,
+            kin: Arc::clone(&self.kin),
         }));
         Ok(index)
     }
@@ -631,6 +860,7 @@ impl<'a> Planner<'a> {
                 end: step.end,
                 qi: step.qi.clone(),
                 qf: step.qf.clone(),
+                kin: Arc::clone(&step.kin),
             };
             self.steps[k] = Arc::new(new);
         }
@@ -755,7 +985,8 @@ impl<'a> Planner<'a> {
         let (sa, sb) = (self.scales[i], self.scales[i + 1]);
         let ta = a.segment().duration() * sa;
         let off = ta - o;
-        let model = &self.prog.model;
+        // The corner and the blend's path are those of move i's tool.
+        let model = &a.kin;
         let corner = soave_robot::forward_kinematics(model, &mut self.ws.data, &a.qf)?
             .translation
             .vector;

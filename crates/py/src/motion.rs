@@ -122,6 +122,127 @@ fn cartesian_options(
     Ok(o)
 }
 
+/// The frame a relative move is written in.
+fn relative_to(frame: &str) -> PyResult<mo::RelativeTo> {
+    match frame {
+        "base" => Ok(mo::RelativeTo::Base),
+        "tool" => Ok(mo::RelativeTo::Tool),
+        "user" => Ok(mo::RelativeTo::User),
+        other => Err(InvalidInputError::new_err(format!(
+            "invalid frame = {other:?}: must be 'base', 'tool' or 'user'"
+        ))),
+    }
+}
+
+const JOINT_KEYS: [&str; 5] = ["speed", "acceleration", "deceleration", "law", "jerk_time"];
+const LINEAR_KEYS: [&str; 8] = [
+    "linear_speed",
+    "linear_acceleration",
+    "angular_speed",
+    "angular_acceleration",
+    "law",
+    "max_jerk",
+    "orientation",
+    "config",
+];
+
+/// How a relative move (or move_to) gets to its target, from its keyword arguments: `path`
+/// ('joint', the default, or 'linear'), the options of joint_to or of linear_to for that path,
+/// and fly or fly_distance.
+fn path_of(period: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<mo::Path> {
+    let get = |key: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
+        match kwargs {
+            Some(d) => d.get_item(key),
+            None => Ok(None),
+        }
+    };
+    let num = |key: &str| -> PyResult<Option<f64>> {
+        get(key)?
+            .filter(|v| !v.is_none())
+            .map(|v| {
+                v.extract::<f64>().map_err(|_| {
+                    InvalidInputError::new_err(format!("invalid {key}: must be a number"))
+                })
+            })
+            .transpose()
+    };
+    let text = |key: &str| -> PyResult<Option<String>> {
+        get(key)?
+            .filter(|v| !v.is_none())
+            .map(|v| {
+                v.extract::<String>().map_err(|_| {
+                    InvalidInputError::new_err(format!("invalid {key}: must be a string"))
+                })
+            })
+            .transpose()
+    };
+    let path = text("path")?.unwrap_or_else(|| "joint".to_string());
+    let allowed: &[&str] = match path.as_str() {
+        "joint" => &JOINT_KEYS,
+        "linear" => &LINEAR_KEYS,
+        other => {
+            return Err(InvalidInputError::new_err(format!(
+                "invalid path = {other:?}: must be 'joint' or 'linear'"
+            )))
+        }
+    };
+    if let Some(d) = kwargs {
+        for k in d.keys() {
+            let k: String = k.extract()?;
+            if !(allowed.contains(&k.as_str())
+                || ["path", "fly", "fly_distance"].contains(&k.as_str()))
+            {
+                return Err(InvalidInputError::new_err(format!(
+                    "invalid keyword {k:?} for path = {path:?}: allowed are path, fly, fly_distance, {}",
+                    allowed.join(", ")
+                )));
+            }
+        }
+    }
+    let (fly, fly_distance) = (num("fly")?, num("fly_distance")?);
+    if path == "joint" {
+        let o = options(
+            num("speed")?.unwrap_or(100.0),
+            num("acceleration")?.unwrap_or(100.0),
+            num("deceleration")?.unwrap_or(100.0),
+            text("law")?.as_deref().unwrap_or("trapezoid"),
+            num("jerk_time")?,
+            fly,
+            fly_distance,
+        )?;
+        return Ok(mo::Path::Joint(o));
+    }
+    let mut limits = [0.0; 4];
+    for (k, key) in LINEAR_KEYS[..4].iter().enumerate() {
+        limits[k] = num(key)?.ok_or_else(|| {
+            InvalidInputError::new_err(format!("invalid {key}: path = 'linear' needs it"))
+        })?;
+    }
+    let o = cartesian_options(
+        period,
+        limits,
+        text("law")?.as_deref().unwrap_or("trapezoid"),
+        num("max_jerk")?,
+        text("orientation")?.as_deref().unwrap_or("axis_angle"),
+        text("config")?.as_deref(),
+    )?;
+    Ok(mo::Path::Linear(o, ending(fly, fly_distance)?))
+}
+
+/// A pose argument that may be None (keep the frame as it is).
+fn frame_of(
+    pose: Option<&Bound<'_, PyAny>>,
+    name: &str,
+) -> PyResult<Option<soave_robot::Transform>> {
+    pose.filter(|p| !p.is_none())
+        .map(|p| {
+            pose_of(p).map_err(|e| {
+                Python::attach(|py| InvalidInputError::new_err(format!("{name}: {}", e.value(py))))
+            })
+        })
+        .transpose()
+}
+
 /// A program of moves for one arm, starting at rest at q0 (rad). Each move method returns the
 /// move's index; errors of a move name it ("move 2: ...") and leave the program unchanged.
 #[pyclass(name = "Program", module = "soave")]
@@ -184,7 +305,7 @@ impl PyProgram {
         ok(self.inner.joint_to(&q, &o))
     }
 
-    /// Joint move to a tool pose (4 x 4, or [x, y, z, rx, ry, rz]): the IK solution with
+    /// Joint move to a tool pose (4 x 4, or [x, y, z, rx, ry, rz], in the user frame): the IK solution with
     /// configuration `config` ('S E W T1:1'-style text) when given, else the one nearest the
     /// joints where the program stands. Options as joint_to.
     #[pyo3(signature = (pose, config = None, *, speed = 100.0, acceleration = 100.0, deceleration = 100.0, law = "trapezoid", jerk_time = None, fly = None, fly_distance = None))]
@@ -220,7 +341,7 @@ impl PyProgram {
         ok(self.inner.joint_to_pose(&pose, config.as_ref(), &o))
     }
 
-    /// Linear move of the tool to a pose (4 x 4, or [x, y, z, rx, ry, rz]) under the tool's
+    /// Linear move of the tool to a pose (4 x 4, or [x, y, z, rx, ry, rz], in the user frame) under the tool's
     /// limits: linear_speed [m/s], linear_acceleration [m/s^2], angular_speed [rad/s],
     /// angular_acceleration [rad/s^2]; law: a Part I law name (max_jerk for double_s);
     /// orientation 'axis_angle' or 'path_relative'; config: the flags the target was taught
@@ -259,7 +380,7 @@ impl PyProgram {
         ok(self.inner.linear_to(&pose, &o, end))
     }
 
-    /// Circular move of the tool through the point `via` [m, world] to a pose; options as
+    /// Circular move of the tool through the point `via` [m] to a pose (both in the user frame); options as
     /// linear_to.
     #[pyo3(signature = (via, pose, *, linear_speed, linear_acceleration, angular_speed, angular_acceleration, law = "trapezoid", max_jerk = None, orientation = "axis_angle", config = None, fly = None, fly_distance = None))]
     #[allow(clippy::too_many_arguments)]
@@ -296,6 +417,116 @@ impl PyProgram {
         let pose = pose_of(pose)?;
         let via = soave_robot::nalgebra::Vector3::new(via[0], via[1], via[2]);
         ok(self.inner.circular_to(&via, &pose, &o, end))
+    }
+
+    /// The frames in force for the next move: dict of base, tool, uframe (4 x 4).
+    #[getter]
+    fn frames<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let f = self.inner.frames();
+        let d = PyDict::new(py);
+        set!(d, "base", matrix_of(py, &f.base)?)?;
+        set!(d, "tool", matrix_of(py, &f.tool)?)?;
+        set!(d, "uframe", matrix_of(py, &f.uframe)?)?;
+        Ok(d)
+    }
+
+    /// Sets $BASE (the robot's root in the world), $TOOL (the tool frame in the flange) and
+    /// $UFRAME (the user frame in the world) for the moves added from now on; each is a pose
+    /// (4 x 4, or [x, y, z, rx, ry, rz]) or None to keep it. uframe * p = base * FK(q) * tool.
+    #[pyo3(signature = (*, base = None, tool = None, uframe = None))]
+    fn set_frames(
+        &mut self,
+        base: Option<&Bound<'_, PyAny>>,
+        tool: Option<&Bound<'_, PyAny>>,
+        uframe: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let mut f = *self.inner.frames();
+        if let Some(b) = frame_of(base, "base")? {
+            f.base = b;
+        }
+        if let Some(t) = frame_of(tool, "tool")? {
+            f.tool = t;
+        }
+        if let Some(u) = frame_of(uframe, "uframe")? {
+            f.uframe = u;
+        }
+        ok(self.inner.set_frames(&f))
+    }
+
+    /// The TCP of the current tool where the program stands, in the current user frame (4 x 4).
+    #[getter]
+    fn current_pose<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let p = ok(self.inner.current_pose())?;
+        matrix_of(py, &p)
+    }
+
+    /// Move of the TCP to a pose in the user frame; path='joint' (default: the IK solution
+    /// nearest the current joints, with joint_to's options) or path='linear' (linear_to's
+    /// options); fly / fly_distance as for those.
+    #[pyo3(signature = (pose, **kwargs))]
+    fn move_to(
+        &mut self,
+        pose: &Bound<'_, PyAny>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<usize> {
+        let path = path_of(self.inner.period(), kwargs)?;
+        let pose = pose_of(pose)?;
+        ok(self.inner.move_to(&pose, &path))
+    }
+
+    /// Translates the TCP by `by` [m] in the axes of frame 'base', 'tool' or 'user', keeping
+    /// the orientation; path and options as move_to.
+    #[pyo3(signature = (by, frame = "base", **kwargs))]
+    fn translate(
+        &mut self,
+        by: &Bound<'_, PyAny>,
+        frame: &str,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<usize> {
+        let frame = relative_to(frame)?;
+        let path = path_of(self.inner.period(), kwargs)?;
+        let by = fixed(by, "by", 3, "a vector [m]")?;
+        let by = soave_robot::nalgebra::Vector3::new(by[0], by[1], by[2]);
+        ok(self.inner.translate(&by, frame, &path))
+    }
+
+    /// Rotates the tool by `angle` [rad] about `axis` (in the axes of frame 'tool', 'base' or
+    /// 'user') through the TCP, keeping its position; path and options as move_to.
+    #[pyo3(signature = (axis, angle, frame = "tool", **kwargs))]
+    fn rotate(
+        &mut self,
+        axis: &Bound<'_, PyAny>,
+        angle: f64,
+        frame: &str,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<usize> {
+        let frame = relative_to(frame)?;
+        let path = path_of(self.inner.period(), kwargs)?;
+        let axis = fixed(axis, "axis", 3, "a vector")?;
+        let axis = soave_robot::nalgebra::Vector3::new(axis[0], axis[1], axis[2]);
+        ok(self.inner.rotate(&axis, angle, frame, &path))
+    }
+
+    /// Move to `pose` (user frame) backed off by `distance` [m] along its approach axis (its
+    /// tool z); path and options as move_to.
+    #[pyo3(signature = (pose, distance, **kwargs))]
+    fn near(
+        &mut self,
+        pose: &Bound<'_, PyAny>,
+        distance: f64,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<usize> {
+        let path = path_of(self.inner.period(), kwargs)?;
+        let pose = pose_of(pose)?;
+        ok(self.inner.near(&pose, distance, &path))
+    }
+
+    /// Backs the TCP off by `distance` [m] from where the program stands along the current
+    /// approach axis (the tool's z); path and options as move_to.
+    #[pyo3(signature = (distance, **kwargs))]
+    fn away(&mut self, distance: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<usize> {
+        let path = path_of(self.inner.period(), kwargs)?;
+        ok(self.inner.away(distance, &path))
     }
 
     /// A pause of `seconds` where the program stands.
