@@ -21,6 +21,7 @@ pub mod check;
 pub mod diag;
 pub mod lexer;
 pub mod lsv;
+pub mod output;
 mod parser;
 pub mod run;
 pub mod tables;
