@@ -531,7 +531,8 @@ pub fn write(file: &VarFile) -> String {
         let _ = writeln!(s, "{h}");
     }
     for e in &file.entries {
-        let _ = write!(s, "{:<14}{:<5}", e.name, e.tag.as_str());
+        // The name in a column of 14, and at least one space after a longer one.
+        let _ = write!(s, "{:<13} {:<5}", e.name, e.tag.as_str());
         if let Some(a) = e.arm {
             let _ = write!(s, "Arm: {a} ");
         }
@@ -575,9 +576,13 @@ pub fn write(file: &VarFile) -> String {
                 let _ = writeln!(s, " {}", quote(v));
             }
             Value::Uninit => {
-                let _ = writeln!(s);
+                // `*******` marks the missing value: on its own line for a position, after the
+                // attributes for a scalar.
                 if matches!(e.tag, Tag::Pos | Tag::Jntp | Tag::Xtnd) {
+                    let _ = writeln!(s);
                     let _ = writeln!(s, "  *******");
+                } else {
+                    let _ = writeln!(s, " *******");
                 }
             }
             Value::Pos(p) => {
