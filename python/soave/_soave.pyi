@@ -531,6 +531,10 @@ class Topp:
     @property
     def acceleration_peaks(self) -> FloatArray: ...
     @property
+    def torque_range(self) -> Optional[tuple[FloatArray, FloatArray]]: ...
+    @property
+    def tcp_speed_peak(self) -> Optional[float]: ...
+    @property
     def rounds(self) -> int: ...
     @property
     def stops(self) -> list[tuple[float, list[str]]]: ...
@@ -549,6 +553,13 @@ def topp(
     grid: Optional[int] = None,
     start_speed: float = 0.0,
     end_speed: float = 0.0,
+    robot: Optional[Robot] = None,
+    torque: Optional[ArrayLike | str] = None,
+    torque_min: Optional[ArrayLike] = None,
+    friction: bool = True,
+    tcp_speed: Optional[float] = None,
 ) -> Topp:
     """Time-optimal parameterization of the cubic spline through q (n, dof) at s (n,) under
-    per-joint velocity/acceleration limits (asymmetric via vmin/amin); grid default 1000."""
+    per-joint velocity/acceleration limits (asymmetric via vmin/amin); grid default 1000. With
+    a robot: torque limits through its inverse dynamics (torque="effort": the model's), and a
+    tool-point speed limit tcp_speed [m/s]."""

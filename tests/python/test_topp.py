@@ -76,3 +76,141 @@ def test_errors_name_the_parameter():
         soave.topp(s, way, v, a, end_speed=1e3)
     with pytest.raises(soave.InfeasibleError, match="unbounded"):
         soave.topp(s, np.zeros_like(way), v, a)
+
+
+# --- torque limits through the inverse dynamics, against toppra's JointTorqueConstraint ------
+
+from oracle import needs, optional  # noqa: E402
+
+pin = optional("pinocchio")
+pybullet_data = optional("pybullet_data")
+needs_pin = needs(pin, pybullet_data, reason="pinocchio and pybullet_data are the torque oracle")
+
+IIWA = "kuka_iiwa/model.urdf"
+
+
+def arm(name):
+    if name == "iiwa":
+        if pybullet_data is None:
+            pytest.skip("pybullet_data ships the URDF arm")
+        import os
+
+        return soave.Robot.from_urdf(os.path.join(pybullet_data.getDataPath(), IIWA))
+    return soave.Robot.builtin(name)
+
+
+def torque_problem(seed, robot):
+    """A seeded spline through 5-11 random waypoints, with torque limits tight enough to bind
+    and loose enough that gravity along the path is held."""
+    rng = np.random.default_rng(1000 + seed)
+    dof = robot.dof
+    n = int(rng.integers(5, 12))
+    s = np.linspace(0.0, 1.0, n)
+    way = rng.uniform(-1.2, 1.2, (n, dof))
+    v = rng.uniform(1.0, 3.0, dof)
+    a = rng.uniform(5.0, 20.0, dof)
+    dense = ta.SplineInterpolator(s, way, bc_type="clamped")(np.linspace(0, 1, 400))
+    g = np.max(np.abs([robot.gravity_torques(q) for q in dense]), axis=0)
+    effort = np.minimum(robot.limits["effort"], 60.0)
+    tau = 1.1 * g + rng.uniform(0.03, 0.15, dof) * effort
+    return s, way, v, a, tau
+
+
+def toppra_torque(robot, s, way, v, a, tau):
+    path = ta.SplineInterpolator(s, way, bc_type="clamped")
+
+    def inv_dyn(q, qd, qdd):
+        return robot.rnea(q, qd, qdd, friction=False)
+
+    cons = [
+        tcons.JointVelocityConstraint(np.c_[-v, v]),
+        tcons.JointAccelerationConstraint(np.c_[-a, a]),
+        tcons.JointTorqueConstraint(inv_dyn, np.c_[-tau, tau], np.zeros(len(v))),
+    ]
+    return talgo.TOPPRA(cons, path, parametrizer="ParametrizeConstAccel").compute_trajectory()
+
+
+def torque_excess(robot, q, qd, qdd, tau, **kw):
+    t = np.array([robot.rnea(q[k], qd[k], qdd[k], **kw) for k in range(len(q))])
+    return (np.abs(t) / tau).max() - 1.0
+
+
+def resample(r, seed):
+    rng = np.random.default_rng(200 + seed)
+    return np.concatenate([np.arange(0.0, r.duration, 1e-3), rng.uniform(0.0, r.duration, 2000)])
+
+
+@pytest.mark.parametrize("name,seed", [(n, k) for n in ("puma560", "ur5e", "iiwa") for k in range(3)])
+def test_torque_limits_against_toppra_and_no_violation(name, seed):
+    robot = arm(name)
+    s, way, v, a, tau = torque_problem(seed, robot)
+    ours = soave.topp(s, way, v, a, robot=robot, torque=tau, friction=False)
+    peer = toppra_torque(robot, s, way, v, a, tau)
+    assert ours.duration <= peer.duration * 1.005, (ours.duration, peer.duration)
+    t = resample(ours, seed)
+    q, qd, qdd = ours.eval(t)
+    assert excess(qd, qdd, v, a) <= 1e-9
+    e_ours = torque_excess(robot, q, qd, qdd, tau, friction=False)
+    assert e_ours <= 1e-9, e_ours
+    # The torque limits bind: without them the same path is faster.
+    assert soave.topp(s, way, v, a).duration < ours.duration * 0.999
+    lo, hi = ours.torque_range
+    assert np.all(hi <= tau * (1 + 1e-9)) and np.all(lo >= -tau * (1 + 1e-9))
+    tt = np.arange(0.0, peer.duration, 1e-3)
+    e_peer = torque_excess(robot, peer(tt), peer(tt, 1), peer(tt, 2), tau, friction=False)
+    print(f"{name} {seed}: soave {ours.duration:.5f} s toppra {peer.duration:.5f} s "
+          f"ratio {ours.duration / peer.duration:.5f}; torque excess soave {e_ours:.2e} toppra {e_peer:.2e}")
+
+
+@needs_pin
+@pytest.mark.parametrize("seed", range(2))
+def test_urdf_arm_torques_checked_by_pinocchio(seed):
+    # The independent check: pinocchio's RNEA on the same URDF (rigid bodies: URDF has no
+    # armature, and friction is switched off on both sides).
+    import os
+
+    robot = arm("iiwa")
+    m = pin.buildModelFromUrdf(os.path.join(pybullet_data.getDataPath(), IIWA))
+    d = m.createData()
+    s, way, v, a, tau = torque_problem(10 + seed, robot)
+    r = soave.topp(s, way, v, a, robot=robot, torque=tau, friction=False)
+    q, qd, qdd = r.eval(resample(r, seed))
+    t = np.array([pin.rnea(m, d, q[k], qd[k], qdd[k]).copy() for k in range(len(q))])
+    assert (np.abs(t) / tau).max() <= 1 + 1e-9
+    assert (np.abs(t) / tau).max() > 0.999  # the limit is reached
+
+
+def test_friction_is_respected_when_resampled():
+    robot = soave.Robot.builtin("puma560")
+    s, way, v, a, tau = torque_problem(3, robot)
+    tau = tau + 30.0  # room for the Coulomb friction of the heavy joints
+    r = soave.topp(s, way, v, a, robot=robot, torque=tau)
+    q, qd, qdd = r.eval(resample(r, 3))
+    e = torque_excess(robot, q, qd, qdd, tau)  # every term, friction included
+    assert -0.01 < e <= 1e-9, e
+
+
+def test_torque_below_gravity_names_joint_and_place():
+    robot = soave.Robot.builtin("puma560")
+    s = np.array([0.0, 1.0])
+    way = np.array([[0.0] * 6, [0.5, 0, 0, 0, 0, 0]])
+    tau = robot.limits["effort"].copy()
+    tau[1] = 5.0
+    with pytest.raises(soave.InfeasibleError, match="torque limit of joint 1 is below gravity: at s = 0.000000"):
+        soave.topp(s, way, 2.0, 5.0, robot=robot, torque=tau)
+    with pytest.raises(soave.InvalidInputError, match="robot"):
+        soave.topp(s, way, 2.0, 5.0, torque=tau)
+    with pytest.raises(soave.InvalidInputError, match="torque\\[2\\]"):
+        soave.topp(s, way, 2.0, 5.0, robot=robot, torque=[1, 1, -1, 1, 1, 1])
+
+
+def test_tcp_speed_limit_holds():
+    robot = soave.Robot.builtin("ur5e")
+    s, way, v, a = problem(2)
+    way = way[:, :6] * 0.6
+    r = soave.topp(s, way, v[:6], a[:6], robot=robot, tcp_speed=0.3)
+    q, qd, _ = r.eval(resample(r, 9))
+    speed = np.array([np.linalg.norm(robot.jacobian(q[k])[:3] @ qd[k]) for k in range(len(q))])
+    assert speed.max() <= 0.3 * (1 + 1e-9)
+    assert speed.max() > 0.299
+    assert r.tcp_speed_peak <= 0.3 * (1 + 1e-9)

@@ -2,9 +2,12 @@
 
 use crate::arrays;
 use crate::errors::{InfeasibleError, IntoPy, InvalidInputError};
+use crate::robot::PyRobot;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
-use soave_topp::{parameterize, Error, JointPath, Limits, Options, Parameterization};
+use soave_topp::{
+    parameterize, Error, JointPath, Limits, Options, Parameterization, TcpSpeed, Torque,
+};
 use soave_traj::interp::{cubic_spline_multi, SplineEnds};
 
 fn topp_err(e: Error) -> PyErr {
@@ -63,6 +66,24 @@ impl PyTopp {
     #[getter]
     fn acceleration_peaks<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, self.inner.acceleration_peaks())
+    }
+
+    /// The certified lowest and highest torque per joint [N·m], or None without torque limits.
+    #[getter]
+    #[allow(clippy::type_complexity)]
+    fn torque_range<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> Option<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        self.inner
+            .torque_range()
+            .map(|(lo, hi)| (PyArray1::from_slice(py, lo), PyArray1::from_slice(py, hi)))
+    }
+
+    /// The certified highest tool-point speed [m/s], or None without a tool-speed limit.
+    #[getter]
+    fn tcp_speed_peak(&self) -> Option<f64> {
+        self.inner.tcp_speed_peak()
     }
 
     /// Solve-and-certify rounds it took (1: the first solution held).
@@ -126,8 +147,12 @@ impl PyTopp {
 /// both ends (`bc = "clamped"`) or zero second derivative (`"natural"`). Per-joint limits
 /// `vmax`, `amax` (scalars or one per joint, > 0, inf for none); `vmin`, `amin` the lower ones
 /// (< 0; default -vmax, -amax). `start_speed`/`end_speed`: the path velocity ṡ at the ends.
+/// With a `robot`: `torque` (scalar, one per joint, or "effort" for the model's limits) bounds
+/// the joint torques of its inverse dynamics, `torque_min` the lower side (default -torque),
+/// with the model's friction unless `friction=False`; `tcp_speed` [m/s] bounds the speed of
+/// its tool point.
 #[pyfunction]
-#[pyo3(signature = (s, q, vmax, amax, *, vmin = None, amin = None, bc = "clamped", grid = None, start_speed = 0.0, end_speed = 0.0))]
+#[pyo3(signature = (s, q, vmax, amax, *, vmin = None, amin = None, bc = "clamped", grid = None, start_speed = 0.0, end_speed = 0.0, robot = None, torque = None, torque_min = None, friction = true, tcp_speed = None))]
 #[allow(clippy::too_many_arguments)]
 fn topp(
     py: Python<'_>,
@@ -141,6 +166,11 @@ fn topp(
     grid: Option<&Bound<'_, PyAny>>,
     start_speed: f64,
     end_speed: f64,
+    robot: Option<PyRef<'_, PyRobot>>,
+    torque: Option<&Bound<'_, PyAny>>,
+    torque_min: Option<&Bound<'_, PyAny>>,
+    friction: bool,
+    tcp_speed: Option<f64>,
 ) -> PyResult<PyTopp> {
     let ss = arrays::vector(s, "s")?;
     arrays::finite("s", &ss, "a path parameter")?;
@@ -202,7 +232,48 @@ fn topp(
             )))
         }
     };
-    let limits = Limits::asymmetric(&vl, &vu, &al, &au).map_err(topp_err)?;
+    let mut limits = Limits::asymmetric(&vl, &vu, &al, &au).map_err(topp_err)?;
+    if robot.is_none() && (torque.is_some() || torque_min.is_some() || tcp_speed.is_some()) {
+        return Err(InvalidInputError::new_err(
+            "invalid robot: None; torque, torque_min and tcp_speed need the robot whose \
+             dynamics or tool they limit",
+        ));
+    }
+    if let Some(r) = &robot {
+        let model = r.model.clone();
+        if model.dof() != dof {
+            return Err(InvalidInputError::new_err(format!(
+                "invalid robot: has {} joints; q has {dof} columns",
+                model.dof()
+            )));
+        }
+        if let Some(t) = torque {
+            let hi = if t.extract::<String>().is_ok_and(|v| v == "effort") {
+                model.effort_limits()
+            } else {
+                per(t, "torque")?
+            };
+            let lo = match torque_min {
+                Some(o) => per(o, "torque_min")?,
+                None => hi.iter().map(|x| -x).collect(),
+            };
+            let t = Torque::new(model.clone(), &lo, &hi, friction).map_err(|e| {
+                InvalidInputError::new_err(
+                    e.to_string()
+                        .replace("torque_upper", "torque")
+                        .replace("torque_lower", "torque_min"),
+                )
+            })?;
+            limits = limits.with_torque(t);
+        } else if torque_min.is_some() {
+            return Err(InvalidInputError::new_err(
+                "invalid torque_min: given without torque; give both (or torque alone)",
+            ));
+        }
+        if let Some(v) = tcp_speed {
+            limits = limits.with_tcp_speed(TcpSpeed::new(model, v).map_err(topp_err)?);
+        }
+    }
     let columns: Vec<Vec<f64>> = (0..dof)
         .map(|j| (0..rows).map(|i| qv[i * dof + j]).collect())
         .collect();

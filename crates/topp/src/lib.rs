@@ -1,39 +1,52 @@
-//! Time-optimal path parameterization (TOPP) by reachability analysis, with the joint limits
+//! Time-optimal path parameterization (TOPP) by reachability analysis, with every limit
 //! certified between grid points, not only at them.
 //!
 //! Given a joint path `q(s)` ([`JointPath`]) and per-joint velocity and acceleration limits
-//! (asymmetric allowed, [`Limits`]), [`parameterize`] finds the fastest `s(t)` that keeps every
-//! joint within its limits. With `x = ṡ²` and `u = s̈`,
+//! (asymmetric allowed, [`Limits`]), optionally joint torque limits through a robot's inverse
+//! dynamics ([`Torque`]) and a tool-speed limit ([`TcpSpeed`]), [`parameterize`] finds the
+//! fastest `s(t)` that keeps every limit. With `x = ṡ²` and `u = s̈`,
 //!
 //! ```text
-//! q̇  = q'(s) ṡ                 → x ≤ (v / |q'|)²          (velocity)
+//! q̇  = q'(s) ṡ                 → x ≤ (v / |q'|)²           (velocity)
 //! q̈  = q'(s) u + q''(s) x      → a_lo ≤ q' u + q'' x ≤ a_hi (acceleration)
+//! τ  = a(s) u + b(s) x + c(s) + friction                      (torque, see [`dynamics`])
+//! |J_v q'| ṡ ≤ v_tcp           → x ≤ (v_tcp / |J_v q'|)²   (tool speed)
 //! ```
 //!
-//! are linear in `(u, x)`. On a grid `s_0 < … < s_N` the path acceleration `u_i` is constant on
-//! each interval, so `x` is linear in `s` there (`x_{i+1} = x_i + 2 Δ_i u_i`) and `s(t)` is a
-//! quadratic in `t`: the result is exact between grid points. Each interval's constraints are
-//! imposed at both of its ends (with the same `u_i`). A backward pass computes the controllable
-//! sets `K_i` (the `x_i` from which the end is reachable); a forward pass takes the largest
-//! `u_i` that stays controllable. Each step is a two-variable linear program, solved exactly by
-//! enumerating the vertices of its constraint polygon.
+//! are linear in `(u, x)` (the viscous friction term is bounded linearly, soundly). On a grid
+//! `s_0 < … < s_N` the path acceleration `u_i` is constant on each interval, so `x` is linear
+//! in `s` there (`x_{i+1} = x_i + 2 Δ_i u_i`) and `s(t)` is a quadratic in `t`: the result is
+//! exact between grid points. Each interval's constraints are imposed at both of its ends (with
+//! the same `u_i`). A backward pass computes the controllable sets `K_i` (the `x_i` from which
+//! the end is reachable); a forward pass takes the largest `u_i` that stays controllable. Each
+//! step is a two-variable linear program, solved in closed form (the projection of the
+//! constraint polygon on `x` is an intersection of half-lines, one per pair of an upper and a
+//! lower bound on `u`), without allocating.
 //!
-//! The certificate: on each interval the joint acceleration `q' u + q'' x(s)` and the squared
-//! joint velocity `q'² x(s)` are polynomials in `s`; their extremes (roots of the derivative by
-//! [`soave_traj::poly::roots_in`], and the ends) are compared with the limits. An interval that
-//! exceeds a limit has its limits tightened by the excess (the excess is second order in the
-//! interval's length, so the loss is too), and the passes run again until every interval
-//! holds. A result is returned only when it holds.
+//! The certificate: on each interval the joint acceleration `q' u + q'' x(s)` and the joint
+//! velocity `q' √x(s)` are exact functions of `s` whose extremes (roots of their derivatives,
+//! and the ends) are compared with the limits. The torque and the tool speed are evaluated by
+//! the model itself at the ends and at three interior points of each interval that comes
+//! within 80 % of a limit, with a bound on the curvature between the samples. An interval that
+//! exceeds a limit has its limits tightened by the excess, and the passes run again until every
+//! interval holds. A result is returned only when it holds.
 //!
 //! # References
 //! H. Pham, Q.-C. Pham, "A New Approach to Time-Optimal Path Parameterization Based on
 //! Reachability Analysis", IEEE T-RO 34(3), 2018.
 
+// The passes index several parallel per-joint arrays with one index, as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
+pub mod dynamics;
 pub mod error;
 pub mod path;
 
+pub use dynamics::{TcpSpeed, Torque};
 pub use error::{Error, Result};
 pub use path::JointPath;
+
+use dynamics::Work;
 
 /// Relative slack within which a point counts as satisfying a constraint in the LPs.
 const LP_TOL: f64 = 1e-10;
@@ -43,9 +56,13 @@ const CERT_TOL: f64 = 1e-12;
 const BIG: f64 = 1e100;
 /// How many rounds of certification (split or tighten, then solve again) at most.
 const MAX_ROUNDS: usize = 60;
+/// Intervals whose torque (tool speed) stays below this fraction of the limit at both ends,
+/// and changes by less than `SAMPLE_STEP` of it across, are not sampled inside.
+const SAMPLE_BELOW: f64 = 0.8;
+const SAMPLE_STEP: f64 = 0.1;
 
 /// Per-joint velocity and acceleration limits; the lower ones are negative (asymmetric limits
-/// allowed), an infinite limit is no limit.
+/// allowed), an infinite limit is no limit. Torque limits and a tool-speed limit are optional.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Limits {
     /// Lowest joint velocity (< 0).
@@ -56,8 +73,11 @@ pub struct Limits {
     pub acceleration_lower: Vec<f64>,
     /// Highest joint acceleration (> 0).
     pub acceleration_upper: Vec<f64>,
+    /// Joint torques through the robot's inverse dynamics.
+    pub torque: Option<Torque>,
+    /// The tool-point speed.
+    pub tcp_speed: Option<TcpSpeed>,
 }
-
 impl Limits {
     /// Symmetric limits `|q̇_j| ≤ v_j`, `|q̈_j| ≤ a_j`.
     ///
@@ -127,7 +147,50 @@ impl Limits {
             velocity_upper: vu.to_vec(),
             acceleration_lower: al.to_vec(),
             acceleration_upper: au.to_vec(),
+            torque: None,
+            tcp_speed: None,
         })
+    }
+
+    /// These limits and joint torque limits through a robot's inverse dynamics.
+    #[must_use]
+    pub fn with_torque(mut self, torque: Torque) -> Self {
+        self.torque = Some(torque);
+        self
+    }
+
+    /// These limits and a limit on the tool-point speed.
+    #[must_use]
+    pub fn with_tcp_speed(mut self, tcp: TcpSpeed) -> Self {
+        self.tcp_speed = Some(tcp);
+        self
+    }
+
+    /// Checks the models against the path's joint count.
+    fn check_models(&self, n: usize) -> Result<()> {
+        if let Some(t) = &self.torque {
+            if t.model.dof() != n {
+                return Err(Error::input(
+                    "torque",
+                    format!(
+                        "is for a robot of {} joints; the path has {n}",
+                        t.model.dof()
+                    ),
+                ));
+            }
+        }
+        if let Some(t) = &self.tcp_speed {
+            if t.model.dof() != n {
+                return Err(Error::input(
+                    "tcp_speed",
+                    format!(
+                        "is for a robot of {} joints; the path has {n}",
+                        t.model.dof()
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn dof(&self) -> usize {
@@ -163,6 +226,10 @@ pub enum Kind {
     Velocity,
     /// Joint acceleration.
     Acceleration,
+    /// Joint torque (inverse dynamics).
+    Torque,
+    /// Tool-point speed (not a joint's: `joint` is 0).
+    TcpSpeed,
 }
 
 /// One limit of one joint: its kind, the joint and the side (upper or lower).
@@ -176,11 +243,19 @@ pub struct Constraint {
     pub upper: bool,
 }
 
+impl Constraint {
+    fn new(kind: Kind, joint: usize, upper: bool) -> Self {
+        Self { kind, joint, upper }
+    }
+}
+
 impl std::fmt::Display for Constraint {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let kind = match self.kind {
             Kind::Velocity => "velocity",
             Kind::Acceleration => "acceleration",
+            Kind::Torque => "torque",
+            Kind::TcpSpeed => return write!(f, "tool speed limit"),
         };
         let side = if self.upper { "upper" } else { "lower" };
         write!(f, "joint {} {kind} ({side} limit)", self.joint)
@@ -294,6 +369,8 @@ pub struct Parameterization {
     rounds: usize,
     velocity_peak: Vec<f64>,
     acceleration_peak: Vec<f64>,
+    torque_peak: Option<(Vec<f64>, Vec<f64>)>,
+    tcp_peak: Option<f64>,
 }
 
 impl Parameterization {
@@ -303,7 +380,7 @@ impl Parameterization {
         self.t[self.t.len() - 1]
     }
 
-    /// The grid on `s` (with the intervals the certificate split).
+    /// The grid on `s`.
     #[must_use]
     pub fn grid(&self) -> &[f64] {
         &self.s
@@ -351,6 +428,21 @@ impl Parameterization {
         &self.acceleration_peak
     }
 
+    /// The lowest and highest torque per joint over the motion (with torque limits only): the
+    /// certificate's bounds (samples and the curvature between them).
+    #[must_use]
+    pub fn torque_range(&self) -> Option<(&[f64], &[f64])> {
+        self.torque_peak
+            .as_ref()
+            .map(|(a, b)| (a.as_slice(), b.as_slice()))
+    }
+
+    /// The highest tool-point speed over the motion (with a tool-speed limit only).
+    #[must_use]
+    pub fn tcp_speed_peak(&self) -> Option<f64> {
+        self.tcp_peak
+    }
+
     /// The path.
     #[must_use]
     pub fn path(&self) -> &JointPath {
@@ -386,146 +478,298 @@ impl Parameterization {
     }
 }
 
-/// Per-point path derivatives: `q'` and `q''` of every joint at one `s` (from the interval's
-/// own piece, so that a break's two sides are not mixed).
-struct Ends {
+/// Everything the passes need, computed once per grid: per interval end (index `2 i + k`,
+/// `k = 0` at `s_i`, `1` at `s_{i+1}`, both from interval `i`'s piece) the path derivatives
+/// and the torque decomposition, per interval its piece and its local polynomials.
+struct Pre {
+    n: usize,
+    s: Vec<f64>,
+    piece: Vec<usize>,
     d1: Vec<f64>,
     d2: Vec<f64>,
+    /// Torque: `a`, `b`, `c`, viscous `fv q'` (per end and joint).
+    ta: Vec<f64>,
+    tb: Vec<f64>,
+    tc: Vec<f64>,
+    tv: Vec<f64>,
+    /// The largest and smallest Coulomb term on each interval (per interval and joint): the
+    /// values it takes where `q̇_j` is positive, negative, and zero (at rest).
+    tfu: Vec<f64>,
+    tfl: Vec<f64>,
+    /// `|J_v q'|` per end.
+    gain: Vec<f64>,
+    /// Joint `j`'s polynomial on interval `i` in powers of `s - s_i`: `local[(i n + j) o ..]`.
+    local: Vec<f64>,
+    order: usize,
+    /// The first place where gravity alone is outside a torque limit: (joint, s, c, limit).
+    gravity: Option<(usize, f64, f64, f64)>,
 }
 
-fn derivs(path: &JointPath, k: usize, s: f64) -> Ends {
-    let n = path.dof();
-    let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    path.eval_in_piece(k, s, &mut q, &mut d1, &mut d2);
-    Ends { d1, d2 }
-}
-
-/// Interval data: its ends' derivatives (from its piece).
-struct Interval {
-    piece: usize,
-    s0: f64,
-    s1: f64,
-    at0: Ends,
-    at1: Ends,
-}
-
-fn interval(path: &JointPath, s0: f64, s1: f64) -> Interval {
-    let piece = path.piece_index(0.5 * (s0 + s1));
-    Interval {
-        piece,
-        s0,
-        s1,
-        at0: derivs(path, piece, s0),
-        at1: derivs(path, piece, s1),
+impl Pre {
+    fn intervals(&self) -> usize {
+        self.s.len() - 1
     }
 }
 
-/// The half-planes of one interval in `(u, x_i)`, limits scaled by `sc`, without `K_{i+1}`.
-fn halves(iv: &Interval, lim: &Limits, sc: f64, out: &mut Vec<Half>) {
-    out.clear();
-    let dl = iv.s1 - iv.s0;
-    let (mut cap0, mut cap1) = (f64::INFINITY, f64::INFINITY);
-    let (mut tag0, mut tag1) = (None, None);
-    for j in 0..lim.dof() {
-        for (end, d1) in [(0, iv.at0.d1[j]), (1, iv.at1.d1[j])] {
-            if d1 == 0.0 {
-                continue;
-            }
-            let upper = d1 > 0.0;
-            let v = if upper {
-                lim.velocity_upper[j]
-            } else {
-                -lim.velocity_lower[j]
-            } * sc;
-            let cap = (v / d1).powi(2);
-            let tag = Some(Constraint {
-                kind: Kind::Velocity,
-                joint: j,
-                upper,
-            });
-            if end == 0 && cap < cap0 {
-                (cap0, tag0) = (cap, tag);
-            } else if end == 1 && cap < cap1 {
-                (cap1, tag1) = (cap, tag);
+fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
+    let n = path.dof();
+    let m = s.len() - 1;
+    let order = path.order();
+    let mut pre = Pre {
+        n,
+        piece: Vec::with_capacity(m),
+        d1: vec![0.0; 2 * m * n],
+        d2: vec![0.0; 2 * m * n],
+        ta: Vec::new(),
+        tb: Vec::new(),
+        tc: Vec::new(),
+        tv: Vec::new(),
+        tfu: Vec::new(),
+        tfl: Vec::new(),
+        gain: Vec::new(),
+        local: vec![0.0; m * n * order],
+        order,
+        gravity: None,
+        s,
+    };
+    let mut q = vec![0.0; 2 * m * n];
+    for i in 0..m {
+        let (s0, s1) = (pre.s[i], pre.s[i + 1]);
+        let k = path.piece_index(0.5 * (s0 + s1));
+        pre.piece.push(k);
+        for (e, se) in [(0, s0), (1, s1)] {
+            let r = (2 * i + e) * n..(2 * i + e + 1) * n;
+            let (qq, d1, d2) = (&mut q[r.clone()], &mut pre.d1[r.clone()], &mut pre.d2[r]);
+            path.eval_in_piece(k, se, qq, d1, d2);
+        }
+        for j in 0..n {
+            let at = (i * n + j) * order;
+            path.local_into(k, j, s0, &mut pre.local[at..at + order]);
+        }
+    }
+    if let Some(t) = &lim.torque {
+        let len = 2 * m * n;
+        pre.ta = vec![0.0; len];
+        pre.tb = vec![0.0; len];
+        pre.tc = vec![0.0; len];
+        pre.tv = vec![0.0; len];
+        pre.tfu = vec![0.0; m * n];
+        pre.tfl = vec![0.0; m * n];
+        let mut roots = Vec::new();
+        for i in 0..m {
+            for j in 0..n {
+                let (pos, neg) = signs_on(&pre, i, j, &mut roots);
+                let (fu, fl) = coulomb_envelope(t, j, pos, neg);
+                pre.tfu[i * n + j] = fu;
+                pre.tfl[i * n + j] = fl;
             }
         }
+        let mut w = Work::new(&t.model);
+        let fr: Vec<_> = t.model.joints().iter().map(|j| j.friction).collect();
+        let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for e in 0..2 * m {
+            let r = e * n..(e + 1) * n;
+            // An interval's start shares the previous interval's end when both lie on one piece.
+            let same = e % 2 == 0 && e > 0 && pre.piece[e / 2] == pre.piece[e / 2 - 1];
+            if same {
+                let p = (e - 1) * n;
+                for j in 0..n {
+                    pre.ta[e * n + j] = pre.ta[p + j];
+                    pre.tb[e * n + j] = pre.tb[p + j];
+                    pre.tc[e * n + j] = pre.tc[p + j];
+                }
+            } else {
+                dynamics::decompose(
+                    &t.model,
+                    &mut w,
+                    &q[r.clone()],
+                    &pre.d1[r.clone()],
+                    &pre.d2[r.clone()],
+                    &mut a,
+                    &mut b,
+                    &mut c,
+                );
+                pre.ta[r.clone()].copy_from_slice(&a);
+                pre.tb[r.clone()].copy_from_slice(&b);
+                pre.tc[r.clone()].copy_from_slice(&c);
+            }
+            for j in 0..n {
+                let d1 = pre.d1[e * n + j];
+                let f = &fr[j];
+                if t.friction {
+                    pre.tv[e * n + j] = f.viscous * d1;
+                }
+                let c = pre.tc[e * n + j];
+                if pre.gravity.is_none() {
+                    let s = pre.s[e / 2 + e % 2];
+                    if c > t.upper[j] {
+                        pre.gravity = Some((j, s, c, t.upper[j]));
+                    } else if c < t.lower[j] {
+                        pre.gravity = Some((j, s, c, t.lower[j]));
+                    }
+                }
+            }
+        }
+    }
+    if let Some(t) = &lim.tcp_speed {
+        pre.gain = vec![0.0; 2 * m];
+        let mut w = Work::new(&t.model);
+        for e in 0..2 * m {
+            let r = e * n..(e + 1) * n;
+            pre.gain[e] = dynamics::tcp_gain(&t.model, &mut w, &q[r.clone()], &pre.d1[r]);
+        }
+    }
+    pre
+}
+
+/// Where the linear bounds of the viscous term touch (`ṡ²` per interval end); empty: leave
+/// the viscous term out.
+type Tangent = [f64];
+
+/// The half-planes of interval `i` in `(u, x_i)`, limits scaled by `sc`, without `K_{i+1}`.
+#[allow(clippy::too_many_lines)]
+fn halves(pre: &Pre, i: usize, lim: &Limits, sc: f64, y0: &Tangent, out: &mut Vec<Half>) {
+    out.clear();
+    let n = pre.n;
+    let dl = pre.s[i + 1] - pre.s[i];
+    let mut cap = [f64::INFINITY; 2];
+    let mut tag: [Option<Constraint>; 2] = [None; 2];
+    for k in 0..2 {
+        let e = 2 * i + k;
+        for j in 0..n {
+            let d1 = pre.d1[e * n + j];
+            if d1 != 0.0 {
+                let upper = d1 > 0.0;
+                let v = if upper {
+                    lim.velocity_upper[j]
+                } else {
+                    -lim.velocity_lower[j]
+                } * sc;
+                let c = (v / d1).powi(2);
+                if c < cap[k] {
+                    cap[k] = c;
+                    tag[k] = Some(Constraint {
+                        kind: Kind::Velocity,
+                        joint: j,
+                        upper,
+                    });
+                }
+            }
+        }
+        if let Some(t) = &lim.tcp_speed {
+            let g = pre.gain[e];
+            if g > 0.0 {
+                let c = (t.speed * sc / g).powi(2);
+                if c < cap[k] {
+                    cap[k] = c;
+                    tag[k] = Some(Constraint {
+                        kind: Kind::TcpSpeed,
+                        joint: 0,
+                        upper: true,
+                    });
+                }
+            }
+        }
+    }
+    // A row `au u + by y ≤ c` on the end's own `y = x_i + 2 Δ k u`, as a half-plane in (u, x_i).
+    let mut push = |k: usize, au: f64, by: f64, c: f64, tag: Constraint| {
+        let a = au + 2.0 * dl * k as f64 * by;
+        out.push(Half {
+            a,
+            b: by,
+            c,
+            tag: Some(tag),
+        });
+    };
+    for j in 0..n {
         let (hi, lo) = (
             lim.acceleration_upper[j] * sc,
             lim.acceleration_lower[j] * sc,
         );
-        // At s0: d1 u + d2 x; at s1: e1 u + e2 (x + 2 Δ u).
-        let rows = [
-            (iv.at0.d1[j], iv.at0.d2[j]),
-            (iv.at1.d1[j] + 2.0 * dl * iv.at1.d2[j], iv.at1.d2[j]),
-        ];
-        for (a, b) in rows {
+        for k in 0..2 {
+            let e = (2 * i + k) * n + j;
+            let (d1, d2) = (pre.d1[e], pre.d2[e]);
             if hi.is_finite() {
-                out.push(Half {
-                    a,
-                    b,
-                    c: hi,
-                    tag: Some(Constraint {
-                        kind: Kind::Acceleration,
-                        joint: j,
-                        upper: true,
-                    }),
-                });
+                push(k, d1, d2, hi, Constraint::new(Kind::Acceleration, j, true));
             }
             if lo.is_finite() {
-                out.push(Half {
-                    a: -a,
-                    b: -b,
-                    c: -lo,
-                    tag: Some(Constraint {
-                        kind: Kind::Acceleration,
-                        joint: j,
-                        upper: false,
-                    }),
-                });
+                push(
+                    k,
+                    -d1,
+                    -d2,
+                    -lo,
+                    Constraint::new(Kind::Acceleration, j, false),
+                );
             }
         }
     }
-    if cap0.is_finite() {
+    if let Some(t) = &lim.torque {
+        for j in 0..n {
+            let (hi, lo) = (t.upper[j] * sc, t.lower[j] * sc);
+            for k in 0..2 {
+                let e = (2 * i + k) * n + j;
+                let (a, b, c, w) = (pre.ta[e], pre.tb[e], pre.tc[e], pre.tv[e]);
+                let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
+                // Linear bounds of w √y: `hi_k y + hi_c` above, `lo_k y + lo_c` below.
+                let tangent = |y0: f64| (w / (2.0 * y0.sqrt()), 0.5 * w * y0.sqrt());
+                let chord = if cap[k].is_finite() && cap[k] > 0.0 {
+                    (w / cap[k].sqrt(), 0.0)
+                } else {
+                    (0.0, 0.0)
+                };
+                let (up, dn) = if w == 0.0 || y0.is_empty() {
+                    ((0.0, 0.0), (0.0, 0.0))
+                } else if w > 0.0 {
+                    (tangent(y0[2 * i + k]), chord)
+                } else {
+                    (chord, tangent(y0[2 * i + k]))
+                };
+                if hi.is_finite() {
+                    push(
+                        k,
+                        a,
+                        b + up.0,
+                        hi - c - up.1 - fu,
+                        Constraint::new(Kind::Torque, j, true),
+                    );
+                }
+                if lo.is_finite() {
+                    push(
+                        k,
+                        -a,
+                        -(b + dn.0),
+                        -(lo - c - dn.1 - fl),
+                        Constraint::new(Kind::Torque, j, false),
+                    );
+                }
+            }
+        }
+    }
+    if cap[0].is_finite() {
         out.push(Half {
             a: 0.0,
             b: 1.0,
-            c: cap0,
-            tag: tag0,
+            c: cap[0],
+            tag: tag[0],
         });
     }
-    if cap1.is_finite() {
+    if cap[1].is_finite() {
         out.push(Half {
             a: 2.0 * dl,
             b: 1.0,
-            c: cap1,
-            tag: tag1,
+            c: cap[1],
+            tag: tag[1],
         });
     }
     // x ≥ 0 and the closing box.
-    out.push(Half {
-        a: 0.0,
-        b: -1.0,
-        c: 0.0,
-        tag: None,
-    });
-    out.push(Half {
-        a: 0.0,
-        b: 1.0,
-        c: BIG,
-        tag: None,
-    });
-    out.push(Half {
-        a: 1.0,
-        b: 0.0,
-        c: BIG,
-        tag: None,
-    });
-    out.push(Half {
-        a: -1.0,
-        b: 0.0,
-        c: BIG,
-        tag: None,
-    });
+    for (a, b, c) in [
+        (0.0, -1.0, 0.0),
+        (0.0, 1.0, BIG),
+        (1.0, 0.0, BIG),
+        (-1.0, 0.0, BIG),
+    ] {
+        out.push(Half { a, b, c, tag: None });
+    }
 }
 
 fn describe(tags: &[Constraint]) -> String {
@@ -553,23 +797,40 @@ fn active(h: &[Half], u: f64, x: f64) -> Vec<Constraint> {
     out
 }
 
+/// The gravity note of an infeasible problem (where gravity alone is outside a torque limit).
+fn gravity_note(pre: &Pre) -> String {
+    match pre.gravity {
+        Some((j, s, c, l)) => format!(
+            "; the torque limit of joint {j} is below gravity: at s = {s:.6} gravity alone needs \
+             {c:.6e} N·m, the limit is {l:.6e}"
+        ),
+        None => String::new(),
+    }
+}
+
 struct Solved {
     x: Vec<f64>,
     u: Vec<f64>,
 }
 
 /// One backward and one forward pass on the grid.
-fn solve(ivs: &[Interval], lim: &Limits, sc: &[f64], x_start: f64, x_end: f64) -> Result<Solved> {
-    let n = ivs.len();
+fn solve(
+    pre: &Pre,
+    lim: &Limits,
+    sc: &[f64],
+    y0: &Tangent,
+    x_start: f64,
+    x_end: f64,
+    h: &mut Vec<Half>,
+) -> Result<Solved> {
+    let n = pre.intervals();
     let mut klo = vec![0.0; n + 1];
     let mut khi = vec![0.0; n + 1];
     klo[n] = x_end;
     khi[n] = x_end;
-    let mut h = Vec::new();
     for i in (0..n).rev() {
-        let iv = &ivs[i];
-        let dl = iv.s1 - iv.s0;
-        halves(iv, lim, sc[i], &mut h);
+        let dl = pre.s[i + 1] - pre.s[i];
+        halves(pre, i, lim, sc[i], y0, h);
         let m = h.len();
         h.push(Half {
             a: 2.0 * dl,
@@ -583,47 +844,47 @@ fn solve(ivs: &[Interval], lim: &Limits, sc: &[f64], x_start: f64, x_end: f64) -
             c: -klo[i + 1],
             tag: None,
         });
-        let Some((bottom, top)) = x_range(&h) else {
+        let Some((bottom, top)) = x_range(h) else {
             // Which limits keep x_{i+1} below what the rest of the path needs: the vertex that
             // reaches the furthest without the K_{i+1} floor.
             h.truncate(m + 1);
-            let (msg, tags) = match lp(&h, 2.0 * dl, 1.0) {
+            let (msg, tags) = match lp(h, 2.0 * dl, 1.0) {
                 Some((u, x)) => (
                     format!(
                         "the path velocity ṡ = {:.6e} needed at s = {:.6} (to meet the later \
                          constraints or the end speed) cannot be reached: at most {:.6e}",
                         klo[i + 1].sqrt(),
-                        iv.s1,
+                        pre.s[i + 1],
                         (x + 2.0 * dl * u).max(0.0).sqrt()
                     ),
-                    active(&h, u, x),
+                    active(h, u, x),
                 ),
                 None => (
                     format!(
                         "no path velocity is admissible on s in [{:.6}, {:.6}]",
-                        iv.s0, iv.s1
+                        pre.s[i],
+                        pre.s[i + 1]
                     ),
                     Vec::new(),
                 ),
             };
             return Err(Error::infeasible(format!(
-                "{msg}; limited by {}",
-                describe(&tags)
+                "{msg}; limited by {}{}",
+                describe(&tags),
+                gravity_note(pre)
             )));
         };
         if top >= BIG * 0.5 {
             return Err(Error::infeasible(format!(
                 "the path velocity is unbounded at s = {:.6}: no joint moves there and no limit \
                  applies (a path that does not move, or infinite limits)",
-                iv.s0
+                pre.s[i]
             )));
         }
         klo[i] = bottom.max(0.0);
         khi[i] = top.max(klo[i]);
     }
     if x_start > khi[0] * (1.0 + 1e-9) {
-        h.clear();
-        halves(&ivs[0], lim, sc[0], &mut h);
         return Err(Error::invalid(
             "start_speed",
             x_start.sqrt(),
@@ -647,15 +908,14 @@ fn solve(ivs: &[Interval], lim: &Limits, sc: &[f64], x_start: f64, x_end: f64) -
     let mut u = vec![0.0; n];
     x[0] = x_start.clamp(klo[0], khi[0]);
     for i in 0..n {
-        let iv = &ivs[i];
-        let dl = iv.s1 - iv.s0;
-        halves(iv, lim, sc[i], &mut h);
+        let dl = pre.s[i + 1] - pre.s[i];
+        halves(pre, i, lim, sc[i], y0, h);
         let xi = x[i];
         let (mut ulo, mut uhi) = (
             (klo[i + 1] - xi) / (2.0 * dl),
             (khi[i + 1] - xi) / (2.0 * dl),
         );
-        for c in &h {
+        for c in h.iter() {
             if c.a > 0.0 {
                 uhi = uhi.min((c.c - c.b * xi) / c.a);
             } else if c.a < 0.0 {
@@ -670,67 +930,310 @@ fn solve(ivs: &[Interval], lim: &Limits, sc: &[f64], x_start: f64, x_end: f64) -
     Ok(Solved { x, u })
 }
 
+/// Real roots in `(0, l)` of the polynomial `c` (ascending), closed form up to degree 2.
+fn roots_into(c: &[f64], l: f64, out: &mut Vec<f64>) {
+    out.clear();
+    let mut d = c.len();
+    while d > 0 && c[d - 1] == 0.0 {
+        d -= 1;
+    }
+    match d {
+        0 | 1 => {}
+        2 => out.push(-c[0] / c[1]),
+        3 => {
+            let (a, b, cc) = (c[2], c[1], c[0]);
+            let disc = b * b - 4.0 * a * cc;
+            if disc >= 0.0 {
+                let q = -0.5 * (b + b.signum() * disc.sqrt());
+                if q != 0.0 {
+                    out.push(cc / q);
+                }
+                out.push(q / a);
+            }
+        }
+        _ => out.extend(soave_traj::poly::roots_in(&c[..d], 0.0, l)),
+    }
+    out.retain(|r| *r > 0.0 && *r < l);
+}
+
+/// Reused buffers of the certificate.
+#[derive(Default)]
+struct CertBuf {
+    d1: Vec<f64>,
+    d2: Vec<f64>,
+    g: Vec<f64>,
+    roots: Vec<f64>,
+}
+
+fn poly_eval(c: &[f64], x: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
+}
+
 /// Extremes of joint `j`'s velocity and acceleration on interval `i`: `(v_min, v_max, a_min,
-/// a_max)`, from the polynomials of `s` (exact up to rounding).
-fn interval_extremes(path: &JointPath, iv: &Interval, j: usize, x0: f64, u: f64) -> [f64; 4] {
-    let dl = iv.s1 - iv.s0;
-    let q = path.local(iv.piece, j, iv.s0);
-    let d1 = soave_traj::poly::derivative(&q, 1);
-    let d2 = soave_traj::poly::derivative(&q, 2);
-    let xs = [x0, 2.0 * u];
-    // acc(σ) = d1 u + d2 x(σ); vel²(σ) = d1² x(σ).
-    let acc = add(&scale(&d1, u), &mul(&d2, &xs));
-    let vel2 = mul(&mul(&d1, &d1), &xs);
-    let mut pts = vec![0.0, dl];
-    pts.extend(soave_traj::poly::roots_in(
-        &soave_traj::poly::derivative(&acc, 1),
-        0.0,
-        dl,
-    ));
+/// a_max)`, exact up to rounding.
+fn interval_extremes(pre: &Pre, i: usize, j: usize, x0: f64, u: f64, b: &mut CertBuf) -> [f64; 4] {
+    let o = pre.order;
+    let dl = pre.s[i + 1] - pre.s[i];
+    let p = &pre.local[(i * pre.n + j) * o..(i * pre.n + j + 1) * o];
+    b.d1.clear();
+    b.d1.extend((1..o).map(|k| k as f64 * p[k]));
+    b.d2.clear();
+    b.d2.extend((1..b.d1.len()).map(|k| k as f64 * b.d1[k]));
+    // acc(σ) = d1 u + d2 (x0 + 2 u σ); acc' = d1' u + d2' x + 2 u d2 = d2 u + d2' x + 2 u d2.
+    // With x(σ) = x0 + 2uσ: acc'(σ) = 3 u d2(σ) + d2'(σ) x(σ).
+    let m = b.d2.len();
+    b.g.clear();
+    b.g.resize(m + 1, 0.0);
+    for k in 0..m {
+        b.g[k] += 3.0 * u * b.d2[k];
+    }
+    for k in 1..m {
+        let d2p = k as f64 * b.d2[k];
+        b.g[k - 1] += d2p * x0;
+        b.g[k] += d2p * 2.0 * u;
+    }
+    roots_into(&b.g, dl, &mut b.roots);
+    let acc = |s: f64, b: &CertBuf| {
+        poly_eval(&b.d1, s) * u + poly_eval(&b.d2, s) * (x0 + 2.0 * u * s).max(0.0)
+    };
     let (mut amin, mut amax) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &p in &pts {
-        let a = soave_traj::poly::eval(&acc, p);
+    for k in 0..b.roots.len() + 2 {
+        let s = match k {
+            0 => 0.0,
+            1 => dl,
+            _ => b.roots[k - 2],
+        };
+        let a = acc(s, b);
         amin = amin.min(a);
         amax = amax.max(a);
     }
-    let mut pts = vec![0.0, dl];
-    pts.extend(soave_traj::poly::roots_in(
-        &soave_traj::poly::derivative(&vel2, 1),
-        0.0,
-        dl,
-    ));
+    // vel(σ) = d1 √x; vel' ∝ d1' x + u d1 = d2 x + u d1.
+    let m1 = b.d1.len();
+    b.g.clear();
+    b.g.resize(m1 + 1, 0.0);
+    for k in 0..m1 {
+        b.g[k] += u * b.d1[k];
+    }
+    for k in 0..b.d2.len() {
+        b.g[k] += b.d2[k] * x0;
+        b.g[k + 1] += b.d2[k] * 2.0 * u;
+    }
+    roots_into(&b.g, dl, &mut b.roots);
     let (mut vmin, mut vmax) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &p in &pts {
-        let v = soave_traj::poly::eval(&d1, p) * (x0 + 2.0 * u * p).max(0.0).sqrt();
+    for k in 0..b.roots.len() + 2 {
+        let s = match k {
+            0 => 0.0,
+            1 => dl,
+            _ => b.roots[k - 2],
+        };
+        let v = poly_eval(&b.d1, s) * (x0 + 2.0 * u * s).max(0.0).sqrt();
         vmin = vmin.min(v);
         vmax = vmax.max(v);
     }
     [vmin, vmax, amin, amax]
 }
 
-fn scale(a: &[f64], k: f64) -> Vec<f64> {
-    a.iter().map(|v| v * k).collect()
+/// Samples of a model quantity at the ends and inside an interval, and their bounds.
+struct Sampled {
+    q: Vec<f64>,
+    d1: Vec<f64>,
+    d2: Vec<f64>,
+    tau: Vec<f64>,
+    /// `vals[j * 5 + k]`: joint `j` at σ = k Δ / 4.
+    vals: Vec<f64>,
 }
 
-fn add(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len().max(b.len())];
-    for (i, v) in a.iter().enumerate() {
-        out[i] += v;
-    }
-    for (i, v) in b.iter().enumerate() {
-        out[i] += v;
-    }
-    out
-}
-
-fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len() + b.len() - 1];
-    for (i, x) in a.iter().enumerate() {
-        for (k, y) in b.iter().enumerate() {
-            out[i + k] += x * y;
+impl Sampled {
+    fn new(n: usize) -> Self {
+        Self {
+            q: vec![0.0; n],
+            d1: vec![0.0; n],
+            d2: vec![0.0; n],
+            tau: vec![0.0; n],
+            vals: vec![0.0; 5 * n],
         }
     }
-    out
+}
+
+/// Lowest and highest value of five equally spaced samples, widened by the largest second
+/// difference over 4 (a function with that curvature deviates from its samples by an eighth of
+/// it; twice that for safety).
+fn bounds5(v: &[f64]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut d = 0.0f64;
+    for k in 0..5 {
+        lo = lo.min(v[k]);
+        hi = hi.max(v[k]);
+        if (1..4).contains(&k) {
+            d = d.max((v[k - 1] - 2.0 * v[k] + v[k + 1]).abs());
+        }
+    }
+    (lo - 0.25 * d, hi + 0.25 * d)
+}
+
+/// The torque at the end `e` of an interval from the decomposition, without the Coulomb term
+/// (exact).
+fn torque_end(pre: &Pre, e: usize, j: usize, u: f64, y: f64) -> f64 {
+    let i = e * pre.n + j;
+    let y = y.max(0.0);
+    pre.ta[i] * u + pre.tb[i] * y + pre.tc[i] + pre.tv[i] * y.sqrt()
+}
+
+/// Certifies the torques on interval `i`: the worst ratio to the limits (≤ 1 holds) and the
+/// bounds per joint into `lo`/`hi`. The continuous part (all but Coulomb friction) is sampled;
+/// the Coulomb term, which jumps where `q̇_j` changes sign and is zero at rest, enters by the
+/// values it takes on the interval: the largest for the upper bound, the smallest for the lower.
+#[allow(clippy::too_many_arguments)]
+fn certify_torque(
+    path: &JointPath,
+    pre: &Pre,
+    t: &Torque,
+    w: &mut Work,
+    sm: &mut Sampled,
+    i: usize,
+    x0: f64,
+    u: f64,
+    lo: &mut [f64],
+    hi: &mut [f64],
+) -> f64 {
+    let n = pre.n;
+    let dl = pre.s[i + 1] - pre.s[i];
+    let x1 = x0 + 2.0 * dl * u;
+    let mut inside = false;
+    for j in 0..n {
+        let (a, b) = (
+            torque_end(pre, 2 * i, j, u, x0),
+            torque_end(pre, 2 * i + 1, j, u, x1),
+        );
+        sm.vals[j * 5] = a;
+        sm.vals[j * 5 + 4] = b;
+        let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
+        let ratio = |v: f64| ((v + fu) / t.upper[j]).max((v + fl) / t.lower[j]);
+        let span = t.upper[j].min(-t.lower[j]);
+        if ratio(a).max(ratio(b)) > SAMPLE_BELOW || (a - b).abs() > SAMPLE_STEP * span {
+            inside = true;
+        }
+    }
+    if inside {
+        for k in 1..4 {
+            let sig = dl * k as f64 / 4.0;
+            path.eval_in_piece(
+                pre.piece[i],
+                pre.s[i] + sig,
+                &mut sm.q,
+                &mut sm.d1,
+                &mut sm.d2,
+            );
+            let sd = (x0 + 2.0 * u * sig).max(0.0).sqrt();
+            dynamics::torque_at(t, w, &sm.q, &sm.d1, &sm.d2, sd, u, &mut sm.tau);
+            for j in 0..n {
+                let qd = sm.d1[j] * sd;
+                let coul = if t.friction {
+                    t.model.joints()[j].friction.coulomb(qd)
+                } else {
+                    0.0
+                };
+                sm.vals[j * 5 + k] = sm.tau[j] - coul;
+            }
+        }
+    }
+    let mut worst = 0.0f64;
+    for j in 0..n {
+        let v = &sm.vals[j * 5..j * 5 + 5];
+        let (l, h) = if inside {
+            bounds5(v)
+        } else {
+            (v[0].min(v[4]), v[0].max(v[4]))
+        };
+        let (l, h) = (l + pre.tfl[i * n + j], h + pre.tfu[i * n + j]);
+        lo[j] = lo[j].min(l);
+        hi[j] = hi[j].max(h);
+        worst = worst.max(h / t.upper[j]).max(l / t.lower[j]);
+        if !(l.is_finite() && h.is_finite()) {
+            worst = f64::INFINITY;
+        }
+    }
+    worst
+}
+
+/// Whether `q'_j` takes positive (negative) values on interval `i` (its extremes, exactly).
+fn signs_on(pre: &Pre, i: usize, j: usize, roots: &mut Vec<f64>) -> (bool, bool) {
+    let o = pre.order;
+    let dl = pre.s[i + 1] - pre.s[i];
+    let p = &pre.local[(i * pre.n + j) * o..(i * pre.n + j + 1) * o];
+    let d1: Vec<f64> = (1..o).map(|k| k as f64 * p[k]).collect();
+    let d2: Vec<f64> = (1..d1.len()).map(|k| k as f64 * d1[k]).collect();
+    roots_into(&d2, dl, roots);
+    let (mut pos, mut neg) = (false, false);
+    for s in [0.0, dl].iter().chain(roots.iter()) {
+        let v = poly_eval(&d1, *s);
+        pos |= v > 0.0;
+        neg |= v < 0.0;
+    }
+    (pos, neg)
+}
+
+/// The largest and the smallest Coulomb term on an interval where `q̇_j` takes positive
+/// (`pos`) or negative (`neg`) values (and zero, at rest).
+fn coulomb_envelope(t: &Torque, j: usize, pos: bool, neg: bool) -> (f64, f64) {
+    if !t.friction {
+        return (0.0, 0.0);
+    }
+    let f = &t.model.joints()[j].friction;
+    let (fp, fn_) = (f.coulomb(1.0), f.coulomb(-1.0));
+    let vals = [0.0, if pos { fp } else { 0.0 }, if neg { fn_ } else { 0.0 }];
+    (
+        vals.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)),
+        vals.iter().fold(f64::INFINITY, |m, v| m.min(*v)),
+    )
+}
+
+/// Certifies the tool speed on interval `i`: the ratio to the limit and the bound.
+#[allow(clippy::too_many_arguments)]
+fn certify_tcp(
+    path: &JointPath,
+    pre: &Pre,
+    t: &TcpSpeed,
+    w: &mut Work,
+    sm: &mut Sampled,
+    i: usize,
+    x0: f64,
+    u: f64,
+) -> (f64, f64) {
+    let dl = pre.s[i + 1] - pre.s[i];
+    let x1 = (x0 + 2.0 * dl * u).max(0.0);
+    let (a, b) = (
+        pre.gain[2 * i] * x0.max(0.0).sqrt(),
+        pre.gain[2 * i + 1] * x1.sqrt(),
+    );
+    sm.vals[0] = a;
+    sm.vals[4] = b;
+    let (l, h) = if a.max(b) > SAMPLE_BELOW * t.speed || (a - b).abs() > SAMPLE_STEP * t.speed {
+        for k in 1..4 {
+            let sig = dl * k as f64 / 4.0;
+            path.eval_in_piece(
+                pre.piece[i],
+                pre.s[i] + sig,
+                &mut sm.q,
+                &mut sm.d1,
+                &mut sm.d2,
+            );
+            let sd = (x0 + 2.0 * u * sig).max(0.0).sqrt();
+            sm.vals[k] = dynamics::tcp_gain(&t.model, w, &sm.q, &sm.d1) * sd;
+        }
+        bounds5(&sm.vals[..5])
+    } else {
+        (a.min(b), a.max(b))
+    };
+    let _ = l;
+    (
+        if h.is_finite() {
+            h / t.speed
+        } else {
+            f64::INFINITY
+        },
+        h,
+    )
 }
 
 /// The time-optimal parameterization of `path` under `limits`.
@@ -740,7 +1243,9 @@ fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
 /// [`Error::InvalidParameter`] for a grid of fewer than 1 interval or more than 10⁶, a start or
 /// end speed that is negative or not finite, or a start speed out of the controllable range
 /// (the range is given); [`Error::Infeasible`] when no parameterization exists (names the
-/// limit and the place), or when the certificate cannot be met in its rounds.
+/// limit and the place, and a joint whose torque limit is below gravity), or when the
+/// certificate cannot be met in its rounds.
+#[allow(clippy::too_many_lines)]
 pub fn parameterize(
     path: &JointPath,
     limits: &Limits,
@@ -753,6 +1258,7 @@ pub fn parameterize(
             format!("are for {} joints; the path has {n}", limits.dof()),
         ));
     }
+    limits.check_models(n)?;
     if options.grid == 0 || options.grid > 1_000_000 {
         return Err(Error::invalid(
             "grid",
@@ -778,18 +1284,39 @@ pub fn parameterize(
     s.sort_by(f64::total_cmp);
     s.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * len);
     *s.last_mut().expect("non-empty") = s1;
-    let mut sc = vec![1.0; s.len() - 1];
+    let pre = precompute(path, s, limits);
+    let m = pre.intervals();
+    let mut sc = vec![1.0; m];
     let (xs, xe) = (options.start_speed.powi(2), options.end_speed.powi(2));
+    let mut h = Vec::with_capacity(8 * n + 16);
+    // The viscous term's tangent points follow the previous solution (the first from a solve
+    // without it).
+    let viscous = limits
+        .torque
+        .as_ref()
+        .is_some_and(|_| pre.tv.iter().any(|v| *v != 0.0));
+    let mut y0: Vec<f64> = Vec::new();
+    if viscous {
+        let first = solve(&pre, limits, &sc, &[], xs, xe, &mut h)?;
+        y0 = tangent_points(&first.x);
+    }
+    let mut tw = limits.torque.as_ref().map(|t| Work::new(&t.model));
+    let mut cw = limits.tcp_speed.as_ref().map(|t| Work::new(&t.model));
+    let mut sm = Sampled::new(n);
+    let mut cb = CertBuf::default();
     for round in 1..=MAX_ROUNDS {
-        let ivs: Vec<Interval> = s.windows(2).map(|w| interval(path, w[0], w[1])).collect();
-        let sol = solve(&ivs, limits, &sc, xs, xe)?;
+        let sol = solve(&pre, limits, &sc, &y0, xs, xe, &mut h)?;
         let mut vpk = vec![0.0f64; n];
         let mut apk = vec![0.0f64; n];
+        let mut tlo = vec![f64::INFINITY; n];
+        let mut thi = vec![f64::NEG_INFINITY; n];
+        let mut cpk = 0.0f64;
         let mut bad: Vec<(usize, f64)> = Vec::new();
-        for (i, iv) in ivs.iter().enumerate() {
+        for i in 0..m {
             let mut worst = 1.0f64;
+            let (x0, u) = (sol.x[i], sol.u[i]);
             for j in 0..n {
-                let [vmin, vmax, amin, amax] = interval_extremes(path, iv, j, sol.x[i], sol.u[i]);
+                let [vmin, vmax, amin, amax] = interval_extremes(&pre, i, j, x0, u, &mut cb);
                 vpk[j] = vpk[j].max(vmax.abs()).max(vmin.abs());
                 apk[j] = apk[j].max(amax.abs()).max(amin.abs());
                 for (val, lim) in [
@@ -804,16 +1331,52 @@ pub fn parameterize(
                     }
                 }
             }
+            if let (Some(t), Some(w)) = (&limits.torque, tw.as_mut()) {
+                let r = certify_torque(path, &pre, t, w, &mut sm, i, x0, u, &mut tlo, &mut thi);
+                if r > 1.0 + CERT_TOL {
+                    worst = worst.max(r);
+                }
+            }
+            if let (Some(t), Some(w)) = (&limits.tcp_speed, cw.as_mut()) {
+                let (r, pk) = certify_tcp(path, &pre, t, w, &mut sm, i, x0, u);
+                cpk = cpk.max(pk);
+                if r > 1.0 + CERT_TOL {
+                    worst = worst.max(r);
+                }
+            }
             if worst > 1.0 {
                 bad.push((i, worst));
             }
         }
         if bad.is_empty() {
-            return finish(path, s, &ivs, limits, &sc, sol, round, vpk, apk);
+            let torque_peak = limits.torque.as_ref().map(|_| (tlo, thi));
+            let tcp_peak = limits.tcp_speed.as_ref().map(|_| cpk);
+            return finish(
+                path,
+                &pre,
+                limits,
+                &sc,
+                &y0,
+                sol,
+                round,
+                [vpk, apk],
+                torque_peak,
+                tcp_peak,
+            );
         }
         for (i, r) in bad {
+            if !r.is_finite() {
+                return Err(Error::infeasible(format!(
+                    "the model could not be evaluated on s in [{:.6}, {:.6}]",
+                    pre.s[i],
+                    pre.s[i + 1]
+                )));
+            }
             // Twice the excess: the neighbours' own tightening moves this interval too.
             sc[i] *= (1.0 - 1e-9) / (r * r);
+        }
+        if viscous {
+            y0 = tangent_points(&sol.x);
         }
     }
     Err(Error::infeasible(format!(
@@ -823,19 +1386,36 @@ pub fn parameterize(
     )))
 }
 
+/// Tangent points of the viscous bounds per interval end from a solution (floored, so that
+/// the tangent's slope stays finite).
+fn tangent_points(x: &[f64]) -> Vec<f64> {
+    let xmax = x.iter().fold(0.0f64, |m, v| m.max(*v));
+    // A tangent at a tiny x would hold the next solution there (its slope grows as 1/√x).
+    let floor = (1e-2 * xmax).max(1e-300);
+    let m = x.len() - 1;
+    let mut y = vec![0.0; 2 * m];
+    for i in 0..m {
+        y[2 * i] = x[i].max(floor);
+        y[2 * i + 1] = x[i + 1].max(floor);
+    }
+    y
+}
+
 #[allow(clippy::too_many_arguments)]
 fn finish(
     path: &JointPath,
-    s: Vec<f64>,
-    ivs: &[Interval],
+    pre: &Pre,
     limits: &Limits,
     sc: &[f64],
+    y0: &Tangent,
     sol: Solved,
     rounds: usize,
-    velocity_peak: Vec<f64>,
-    acceleration_peak: Vec<f64>,
+    [velocity_peak, acceleration_peak]: [Vec<f64>; 2],
+    torque_peak: Option<(Vec<f64>, Vec<f64>)>,
+    tcp_peak: Option<f64>,
 ) -> Result<Parameterization> {
-    let n = ivs.len();
+    let n = pre.intervals();
+    let s = &pre.s;
     let mut t = vec![0.0; n + 1];
     let mut stuck = None;
     for i in 0..n {
@@ -854,7 +1434,7 @@ fn finish(
         if sol.x[i] <= 1e-12 * xmax {
             let mut binding = Vec::new();
             for k in [i - 1, i] {
-                halves(&ivs[k], limits, sc[k], &mut h);
+                halves(pre, k, limits, sc[k], y0, &mut h);
                 for c in active(&h, sol.u[k], sol.x[k]) {
                     if !binding.contains(&c) {
                         binding.push(c);
@@ -865,19 +1445,20 @@ fn finish(
         }
     }
     if let Some(i) = stuck {
-        halves(&ivs[i], limits, sc[i], &mut h);
+        halves(pre, i, limits, sc[i], y0, &mut h);
         let why = active(&h, sol.u[i], sol.x[i]);
         return Err(Error::infeasible(format!(
             "the path velocity is zero on the whole of s in [{:.6}, {:.6}], so the motion never \
-             passes it; limited by {}",
+             passes it; limited by {}{}",
             s[i],
             s[i + 1],
-            describe(&why)
+            describe(&why),
+            gravity_note(pre)
         )));
     }
     Ok(Parameterization {
         path: path.clone(),
-        s,
+        s: pre.s.clone(),
         x: sol.x,
         u: sol.u,
         t,
@@ -885,5 +1466,7 @@ fn finish(
         rounds,
         velocity_peak,
         acceleration_peak,
+        torque_peak,
+        tcp_peak,
     })
 }

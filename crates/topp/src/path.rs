@@ -141,18 +141,24 @@ impl JointPath {
         }
     }
 
-    /// Joint `j`'s polynomial on piece `k`, re-expanded in powers of `s - s0` (a Taylor shift).
-    pub(crate) fn local(&self, k: usize, j: usize, s0: f64) -> Vec<f64> {
+    /// Coefficients per polynomial (the highest order of the joints).
+    #[must_use]
+    pub fn order(&self) -> usize {
+        self.order
+    }
+
+    /// Joint `j`'s polynomial on piece `k`, re-expanded in powers of `s - s0` (a Taylor shift),
+    /// into `out` (`order` long).
+    pub(crate) fn local_into(&self, k: usize, j: usize, s0: f64, out: &mut [f64]) {
         let c = self.piece(k, j);
         let d = s0 - self.breaks[k];
         let n = c.len();
-        let mut out = c.to_vec();
+        out.copy_from_slice(c);
         // Repeated synthetic division by (u - d): out[m] becomes the m-th Taylor coefficient.
         for m in 0..n {
             for i in (m..n - 1).rev() {
                 out[i] += d * out[i + 1];
             }
         }
-        out
     }
 }

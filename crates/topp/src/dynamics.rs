@@ -1,0 +1,244 @@
+//! Limits through a robot model: joint torques by inverse dynamics (with the model's friction)
+//! and the speed of the tool point.
+//!
+//! Along the path, with `x = ṡ²` and `u = s̈`, the recursive Newton–Euler torques split as
+//!
+//! ```text
+//! τ(s) = a(s) u + b(s) x + c(s) + fv q'(s) ṡ + coulomb(sign q'(s))
+//! c = RNEA(q, 0, 0)            (gravity)
+//! a = RNEA(q, 0, q') − c       (the mass matrix times q', armature included)
+//! b = RNEA(q, q', q'') − c     (M q'' plus the Coriolis and centrifugal terms)
+//! ```
+//!
+//! (rigid terms without friction in the three calls). For `ṡ > 0` the joint velocity
+//! `q' ṡ` has the sign of `q'`, so the Coulomb term is a constant per grid point; at rest
+//! (`ṡ = 0`) the model's Coulomb term is zero, so both values are kept (the upper limit sees the
+//! larger, the lower one the smaller). The viscous term `fv q' √x` is concave in `x`: it is
+//! bounded by its tangent on the side where it grows the torque and by its chord on `[0, x_cap]`
+//! (or zero) on the other, so that every linear constraint the solver uses is implied by the
+//! true one (sound), and the tangent point follows the previous solution.
+//!
+//! The tool-point speed is `|J_v(q) q'| ṡ`, a bound on `x` per grid point.
+
+use crate::error::{Error, Result};
+use soave_robot::nalgebra::Matrix6xX;
+use soave_robot::{jacobian_into, rnea_with, Data, Model, Terms};
+
+/// Torque limits of a robot model along the path: `lower_j ≤ τ_j ≤ upper_j` with `τ` from the
+/// model's inverse dynamics (gravity, armature, and friction when asked).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Torque {
+    /// The robot (its joint count must be the path's).
+    pub model: Model,
+    /// Lowest torque per joint [N·m] (< 0; -inf for none).
+    pub lower: Vec<f64>,
+    /// Highest torque per joint [N·m] (> 0; inf for none).
+    pub upper: Vec<f64>,
+    /// Include the model's viscous and Coulomb friction.
+    pub friction: bool,
+}
+
+impl Torque {
+    /// Asymmetric torque limits.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for vectors whose length is not the model's joint count;
+    /// [`Error::InvalidParameter`] for an upper limit that is not > 0 or a lower one not < 0.
+    pub fn new(model: Model, lower: &[f64], upper: &[f64], friction: bool) -> Result<Self> {
+        let n = model.dof();
+        for (name, v) in [("torque_lower", lower), ("torque_upper", upper)] {
+            if v.len() != n {
+                return Err(Error::input(
+                    name,
+                    format!(
+                        "has {} entries; the robot has {n} joints, one per joint",
+                        v.len()
+                    ),
+                ));
+            }
+        }
+        for j in 0..n {
+            if upper[j].is_nan() || upper[j] <= 0.0 {
+                return Err(Error::invalid(
+                    format!("torque_upper[{j}]"),
+                    upper[j],
+                    "a torque > 0 (inf for none)",
+                ));
+            }
+            if lower[j].is_nan() || lower[j] >= 0.0 {
+                return Err(Error::invalid(
+                    format!("torque_lower[{j}]"),
+                    lower[j],
+                    "a torque < 0 (-inf for none)",
+                ));
+            }
+        }
+        Ok(Self {
+            model,
+            lower: lower.to_vec(),
+            upper: upper.to_vec(),
+            friction,
+        })
+    }
+
+    /// Symmetric limits `|τ_j| ≤ limit_j`.
+    ///
+    /// # Errors
+    /// As [`Torque::new`].
+    pub fn symmetric(model: Model, limit: &[f64], friction: bool) -> Result<Self> {
+        let lo: Vec<f64> = limit.iter().map(|v| -v).collect();
+        Self::new(model, &lo, limit, friction).map_err(|e| match e {
+            Error::InvalidParameter { name, value, .. } if name.starts_with("torque_") => {
+                let neg = name.starts_with("torque_lower");
+                Error::InvalidParameter {
+                    name: name
+                        .replace("torque_lower", "torque")
+                        .replace("torque_upper", "torque"),
+                    value: if neg { -value } else { value },
+                    allowed: "a torque > 0 (inf for none)".into(),
+                }
+            }
+            Error::InvalidInput { name, message } => Error::InvalidInput {
+                name: name.replace("torque_lower", "torque"),
+                message,
+            },
+            e => e,
+        })
+    }
+
+    /// The model's own effort limits (URDF `effort`, the built-in arms' tables).
+    ///
+    /// # Errors
+    /// As [`Torque::new`] (a model without effort limits has infinite ones, which is allowed).
+    pub fn from_model(model: Model, friction: bool) -> Result<Self> {
+        let e = model.effort_limits();
+        Self::symmetric(model, &e, friction)
+    }
+
+    pub(crate) fn terms(&self) -> Terms {
+        Terms {
+            gravity: true,
+            friction: self.friction,
+            armature: true,
+        }
+    }
+}
+
+/// A limit on the speed of the tool point (the model's TCP): `|J_v(q) q̇| ≤ speed`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TcpSpeed {
+    /// The robot (its joint count must be the path's).
+    pub model: Model,
+    /// Largest tool-point speed [m/s] (> 0).
+    pub speed: f64,
+}
+
+impl TcpSpeed {
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a speed that is not a finite number > 0.
+    pub fn new(model: Model, speed: f64) -> Result<Self> {
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(Error::invalid(
+                "tcp_speed",
+                speed,
+                "a finite tool speed > 0 [m/s]",
+            ));
+        }
+        Ok(Self { model, speed })
+    }
+}
+
+/// Work buffers for the model evaluations (allocated once per solve).
+pub(crate) struct Work {
+    data: Data,
+    z: Vec<f64>,
+    c: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    jac: Matrix6xX<f64>,
+}
+
+impl Work {
+    pub(crate) fn new(model: &Model) -> Self {
+        let n = model.dof();
+        Self {
+            data: model.data(),
+            z: vec![0.0; n],
+            c: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+            jac: Matrix6xX::zeros(n),
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+/// The torque decomposition at one point: `a`, `b`, `c` into the slices, from `q`, `q'`, `q''`.
+pub(crate) fn decompose(
+    model: &Model,
+    w: &mut Work,
+    q: &[f64],
+    d1: &[f64],
+    d2: &[f64],
+    a: &mut [f64],
+    b: &mut [f64],
+    c: &mut [f64],
+) {
+    let rigid = Terms {
+        gravity: true,
+        friction: false,
+        armature: true,
+    };
+    // The inputs are finite (checked path, finite coefficients), so these calls cannot fail;
+    // a failure would leave the outputs as they are, and the certificate evaluates again.
+    if let Ok(t) = rnea_with(model, &mut w.data, q, &w.z, &w.z, rigid) {
+        w.c.copy_from_slice(t);
+    }
+    c.copy_from_slice(&w.c);
+    if let Ok(t) = rnea_with(model, &mut w.data, q, &w.z, d1, rigid) {
+        for j in 0..a.len() {
+            a[j] = t[j] - w.c[j];
+        }
+    }
+    if let Ok(t) = rnea_with(model, &mut w.data, q, d1, d2, rigid) {
+        for j in 0..b.len() {
+            b[j] = t[j] - w.c[j];
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+/// The exact torques at `(q, q' ṡ, q' u + q'' ṡ²)` into `out` (every term the limit has).
+pub(crate) fn torque_at(
+    t: &Torque,
+    w: &mut Work,
+    q: &[f64],
+    d1: &[f64],
+    d2: &[f64],
+    sd: f64,
+    u: f64,
+    out: &mut [f64],
+) {
+    for j in 0..q.len() {
+        w.qd[j] = d1[j] * sd;
+        w.qdd[j] = d1[j] * u + d2[j] * sd * sd;
+    }
+    match rnea_with(&t.model, &mut w.data, q, &w.qd, &w.qdd, t.terms()) {
+        Ok(tau) => out.copy_from_slice(tau),
+        Err(_) => out.fill(f64::NAN),
+    }
+}
+
+/// `|J_v(q) q'|`: the tool-point speed per unit of path velocity.
+pub(crate) fn tcp_gain(model: &Model, w: &mut Work, q: &[f64], d1: &[f64]) -> f64 {
+    if jacobian_into(model, &mut w.data, q, &mut w.jac).is_err() {
+        return f64::NAN;
+    }
+    let mut v = [0.0f64; 3];
+    for (i, &d) in d1.iter().enumerate() {
+        for (r, vr) in v.iter_mut().enumerate() {
+            *vr += w.jac[(r, i)] * d;
+        }
+    }
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
