@@ -289,3 +289,63 @@ fn one_joint_in_ranges_equals_the_blocked_elimination() {
         }
     }
 }
+
+/// The bound that every piece stays within f64 is decided for a whole spline from the sums of
+/// its coefficients' absolute values and the span of its times, and piece by piece only when
+/// that bound overflows. Positions of 1e300 to 4e307 at steps of 1 s are such cases: each
+/// piece's bound is finite, but the sums over thousands of pieces times the span cubed are not.
+/// Those splines must still be built (every path: one joint, its ranges past 65536 pieces,
+/// several joints from columns and from rows), and positions of 6e307, where the bound of some
+/// piece overflows, must still be an error naming q with its value (the verdicts are those of
+/// the bound computed for every piece, which this replaced: the same from 1e306 to 1e308).
+#[test]
+fn splines_near_the_limits_of_f64_are_decided_piece_by_piece() {
+    for n in [3000, 70_000] {
+        let t: Vec<f64> = (0..n).map(|k| k as f64).collect();
+        let wave: Vec<f64> = (0..n).map(|k| (k as f64 * 0.7).sin()).collect();
+        let build = |scale: f64| {
+            let q: Vec<f64> = wave.iter().map(|x| scale * x).collect();
+            let neg: Vec<f64> = q.iter().map(|x| -x).collect();
+            let rows: Vec<f64> = q.iter().flat_map(|&x| [x, -x]).collect();
+            [
+                cubic_spline(&t, &q, SplineEnds::Natural).map(|p| vec![p]),
+                cubic_spline_multi(&t, &[&q, &neg], &[SplineEnds::Natural]),
+                cubic_spline_rows(&t, &rows, 2, &[SplineEnds::Natural]),
+            ]
+        };
+        for scale in [1e300, 4e307] {
+            let [one, cols, from_rows] = build(scale).map(Result::unwrap);
+            // The sums' bound, as the builders compute it, is infinite: the pieces were
+            // tested one by one.
+            let c = one[0].coefficients();
+            let s: Vec<f64> = (0..4)
+                .map(|i| c.iter().skip(i).step_by(4).map(|x| x.abs()).sum())
+                .collect();
+            let l = t[n - 1] - t[0];
+            let b0 = s[0] + l * (s[1] + l * (s[2] + l * s[3]));
+            assert!(b0.is_infinite(), "n = {n}, scale {scale}: {b0}");
+            for p in [&one[0], &cols[0], &cols[1], &from_rows[0], &from_rows[1]] {
+                // Every piece within f64 (PiecewisePolynomial::new checks each one).
+                PiecewisePolynomial::new(t.clone(), 4, p.coefficients().to_vec()).unwrap();
+                assert!(largest(p) >= 0.9 * scale, "{}", largest(p));
+            }
+            // Columns and rows take the same blocked elimination; one joint its own sweep,
+            // equal to rounding.
+            assert!(cols == from_rows);
+            let worst = c
+                .iter()
+                .zip(cols[0].coefficients())
+                .fold(0.0f64, |w, (a, b)| w.max((a - b).abs()));
+            assert!(worst < 1e-12 * largest(&one[0]), "{worst}");
+        }
+        for e in build(6e307) {
+            match e {
+                Err(Error::InvalidParameter { name, value, .. }) => {
+                    assert_eq!(name, "q");
+                    assert!(value > 5.9e307, "{value}");
+                }
+                other => panic!("n = {n}: expected an error naming q, got {other:?}"),
+            }
+        }
+    }
+}

@@ -435,14 +435,21 @@ fn spline_one(
     );
     let [_, dp, cp, _] = c[n - 2];
     let v1 = (r_l - a_l * dp) / (b_l - a_l * cp);
-    let finite = back_substitute(&mut c, &q[1..], t, v1);
-    finite.then(|| PiecewisePolynomial::shared_unchecked(Arc::clone(breaks), 4, c.into_flattened()))
+    let sums = back_substitute(&mut c, &q[1..], v1);
+    let c = c.into_flattened();
+    all_bounded(t, &c, sums)
+        .then(|| PiecewisePolynomial::shared_unchecked(Arc::clone(breaks), 4, c))
 }
 
 /// The sum of bounds on |position|, |velocity|, |acceleration| and |jerk| of the cubic `c`
 /// over a piece of length `l`, the one `crate::trajectory::unbounded_piece` takes (same
-/// operations, so the same verdict): finite exactly when the piece stays within f64. Computed
-/// while the piece is written, where a pass over the finished plan would read it all again.
+/// operations, so the same verdict): finite exactly when the piece stays within f64.
+///
+/// It only adds and multiplies non-negative numbers, and rounding is monotone, so it does not
+/// decrease when any `|c_i|` or `l` grows: given for each power the sum of `|c_i|` over all the
+/// pieces of a spline and the whole span of its times, it bounds every piece's bound. Finite
+/// there, every piece stays within f64; [`all_bounded`] tests the pieces one by one only when
+/// it is not.
 #[inline(always)]
 fn piece_bound(c: &[f64; 4], l: f64) -> f64 {
     let (a0, a1, a2, a3) = (c[0].abs(), c[1].abs(), c[2].abs(), c[3].abs());
@@ -454,14 +461,35 @@ fn piece_bound(c: &[f64; 4], l: f64) -> f64 {
     b0 + b1 + b2 + b3
 }
 
+/// Adds `|c_i|` to `sums[i]`: four additions a piece, off the sweeps' chains, where the bound of
+/// each piece ([`piece_bound`]) took some twenty operations. A sum of non-negative numbers is at
+/// least each of them, infinite where one is and NaN where one is.
+#[inline(always)]
+fn add_abs(sums: &mut [f64; 4], c: &[f64; 4]) {
+    for (s, x) in sums.iter_mut().zip(c) {
+        *s += x.abs();
+    }
+}
+
+/// Whether every piece of the cubics `coeffs` on the breaks `t` stays within f64, given
+/// `sums`, the sums of their coefficients' absolute values ([`add_abs`]): one bound from the
+/// sums and the span of `t` (no piece is longer) decides for all the pieces (see
+/// [`piece_bound`]); only where that bound is not finite, which takes numbers near the limits
+/// of f64, are the pieces tested one by one, with the verdict of
+/// `crate::trajectory::unbounded_piece`.
+fn all_bounded(t: &[f64], coeffs: &[f64], sums: [f64; 4]) -> bool {
+    piece_bound(&sums, t[t.len() - 1] - t[0]).is_finite()
+        || crate::trajectory::unbounded_piece(t, 4, coeffs).is_none()
+}
+
 /// The back substitution of [`spline_one`]'s sweep over `slots` (`[q_k, d'_k, c'_k, 1/h_k]`
 /// of the forward sweep, turned into the pieces' coefficients in place), from `v1`, the
-/// velocity at the point after the last slot; `q_next[k]` is the position after slot `k`, `t`
-/// the times from slot 0's start. Whether every piece is bounded ([`piece_bound`]).
+/// velocity at the point after the last slot; `q_next[k]` is the position after slot `k`.
+/// The sums of the coefficients' absolute values, per power ([`add_abs`]).
 #[inline(always)]
-fn back_substitute(slots: &mut [[f64; 4]], q_next: &[f64], t: &[f64], mut v1: f64) -> bool {
-    let mut finite = v1.is_finite();
-    for ((slot, &qk1), tk) in slots.iter_mut().zip(q_next).zip(t.windows(2)).rev() {
+fn back_substitute(slots: &mut [[f64; 4]], q_next: &[f64], mut v1: f64) -> [f64; 4] {
+    let mut sums = [0.0; 4];
+    for (slot, &qk1) in slots.iter_mut().zip(q_next).rev() {
         let (qk, dpk, cpk, ih) = (slot[0], slot[1], slot[2], slot[3]);
         let v0 = dpk - cpk * v1;
         let s = (qk1 - qk) * ih;
@@ -470,10 +498,10 @@ fn back_substitute(slots: &mut [[f64; 4]], q_next: &[f64], t: &[f64], mut v1: f6
         slot[1] = v0;
         slot[2] = a;
         slot[3] = b;
-        finite &= piece_bound(slot, tk[1] - tk[0]).is_finite();
+        add_abs(&mut sums, slot);
         v1 = v0;
     }
-    finite
+    sums
 }
 
 /// Pieces per range of [`spline_one_ranges`].
@@ -505,20 +533,30 @@ fn spline_one_ranges(
         .map(|r| (r * ONE_RANGE).min(pieces))
         .collect();
     let run = move |lo: usize, hi: usize, mut part: soave_alloc::Tail<'_, [f64; 4]>| {
-        (lo..hi).step_by(ONE_RANGE).fold(true, |ok, s| {
+        (lo..hi).step_by(ONE_RANGE).fold([0.0; 4], |sums, s| {
             let e = (s + ONE_RANGE).min(hi);
-            ok & spline_one_range(t, q, rows, s, e, part.split_off(e - s))
+            add_sums(
+                sums,
+                spline_one_range(t, q, rows, s, e, part.split_off(e - s)),
+            )
         })
     };
-    let (c, finite) = soave_alloc::written(pieces, |mut tail| {
+    let (c, sums) = soave_alloc::written(pieces, |mut tail| {
         let parts: Vec<_> = (0..threads)
             .map(|r| tail.split_off(b[r + 1] - b[r]))
             .collect();
         crate::parallel::run_parts(parts, |r, part| run(b[r], b[r + 1], part))
             .into_iter()
-            .all(|ok| ok)
+            .fold([0.0; 4], add_sums)
     });
-    finite.then(|| PiecewisePolynomial::shared_unchecked(Arc::clone(breaks), 4, c.into_flattened()))
+    let c = c.into_flattened();
+    all_bounded(t, &c, sums)
+        .then(|| PiecewisePolynomial::shared_unchecked(Arc::clone(breaks), 4, c))
+}
+
+/// The sums of two sets of pieces ([`add_abs`]).
+fn add_sums(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
 }
 
 /// The state of [`spline_one`]'s forward sweep after a row.
@@ -546,7 +584,8 @@ fn forward_row(st: Sweep, (t0, t1): (f64, f64), (q0, q1): (f64, f64)) -> (Sweep,
     ((th_p, th, h_prev, h, sk, dpk), [q0, dpk, cp, ih])
 }
 
-/// Pieces `lo..hi` of [`spline_one_ranges`] into `out`; whether they are all finite.
+/// Pieces `lo..hi` of [`spline_one_ranges`] into `out`; the sums of their coefficients'
+/// absolute values ([`add_abs`]).
 fn spline_one_range(
     t: &[f64],
     q: &[f64],
@@ -554,7 +593,7 @@ fn spline_one_range(
     lo: usize,
     hi: usize,
     mut out: soave_alloc::Tail<'_, [f64; 4]>,
-) -> bool {
+) -> [f64; 4] {
     let n = t.len();
     let k0 = lo.saturating_sub(WARM);
     // The back substitution starts at v_{k1}: exact at the last point, else guessed.
@@ -613,7 +652,7 @@ fn spline_one_range(
     for &(dp, cp) in after[..k1 - hi].iter().rev() {
         v1 = dp - cp * v1;
     }
-    back_substitute(out.written_mut(), &q[lo + 1..=hi], &t[lo..=hi], v1)
+    back_substitute(out.written_mut(), &q[lo + 1..=hi], v1)
 }
 
 /// The rows closing a non-periodic system: `(b0, c0, r0, a_l, b_l, r_l)` for
@@ -777,7 +816,7 @@ fn spline_open_shared(
     if threads == 1 && (m == 1 || pieces * m * 32 < ONE_BLOCK_FROM) {
         let mut cs: Vec<Vec<f64>> = (0..m).map(|_| Vec::with_capacity(4 * pieces)).collect();
         return match with_scratch(scratch, |buf| setup.solve(0, pieces, &mut cs, buf)) {
-            Some(true) => Ok(cs
+            Some(sums) if cs.iter().all(|c| all_bounded(t, c, sums)) => Ok(cs
                 .into_iter()
                 .map(|c| PiecewisePolynomial::shared_unchecked(Arc::clone(breaks), 4, c))
                 .collect()),
@@ -804,13 +843,14 @@ fn spline_open_shared(
             with_scratch(scratch, |buf| setup.solve(b[r], b[r + 1], &mut w, buf))
         })
         .into_iter()
-        .try_fold(true, |ok, r| Some(ok & r?))
+        .try_fold([0.0; 4], |sums, r| Some(add_sums(sums, r?)))
     });
-    if solved != Some(true) {
-        return Err(overflowed());
+    let len = 4 * pieces;
+    match solved {
+        Some(sums) if all.chunks_exact(len).all(|c| all_bounded(t, c, sums)) => {}
+        _ => return Err(overflowed()),
     }
     let block = Arc::new(all);
-    let len = 4 * pieces;
     Ok((0..m)
         .map(|j| {
             PiecewisePolynomial::shared_block_unchecked(
@@ -886,15 +926,15 @@ impl<'a> Setup<'a> {
 
     /// Pieces `lo..hi` of every joint into `sinks` (one per joint), block by block, with
     /// `buf` of [`Setup::scratch_len`] values as scratch. `None` when the pivots' recurrence
-    /// cannot be scaled (time steps beyond about 1e±150 s); else whether every coefficient is
-    /// finite.
+    /// cannot be scaled (time steps beyond about 1e±150 s); else the sums of the pieces'
+    /// coefficients' absolute values, all joints together ([`add_abs`]).
     fn solve<S: Sink>(
         &self,
         lo: usize,
         hi: usize,
         sinks: &mut [S],
         buf: &mut [f64],
-    ) -> Option<bool> {
+    ) -> Option<[f64; 4]> {
         let (t, m, rows) = (self.t, self.m, &self.rows);
         let n = t.len();
         // Row 0 and the last row have the same kind for every joint (their matrix entries
@@ -912,7 +952,7 @@ impl<'a> Setup<'a> {
         let (hv, rest) = rest.split_at_mut(span);
         let (ihv, rest) = rest.split_at_mut(span);
         let (wv, cp) = rest.split_at_mut(span);
-        let mut finite = true;
+        let mut sums = [0.0; 4];
         let mut s = lo;
         while s < hi {
             let e = (s + BLOCK).min(hi);
@@ -1013,7 +1053,6 @@ impl<'a> Setup<'a> {
             }
             // From the block's end down, each piece is written as soon as the velocities at
             // its two ends are known: one pass for the back substitution and the pieces.
-            let mut bits = 0u64;
             for i in (i0..i1).rev() {
                 let (c, ih, at) = (cp[i], ihv[i], 4 * (i - i0));
                 let (now, after) = v.split_at_mut((i + 1) * m);
@@ -1033,18 +1072,16 @@ impl<'a> Setup<'a> {
                         (3.0 * sx - 2.0 * v0 - v1) * ih,
                         (v0 + v1 - 2.0 * sx) * ih * ih,
                     ];
-                    // x * 0 is NaN exactly where x is not finite.
-                    bits |= (piece_bound(&p, hv[i]) * 0.0).to_bits();
+                    add_abs(&mut sums, &p);
                     out[at..at + 4].copy_from_slice(&p);
                 }
             }
-            finite &= bits & 0x7ff0_0000_0000_0000 == 0;
             for (sink, out) in sinks.iter_mut().zip(pieces.chunks_exact(4 * span)) {
                 sink.flush(&out[..4 * (e - s)]);
             }
             s = e;
         }
-        Some(finite)
+        Some(sums)
     }
 }
 
