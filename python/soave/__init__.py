@@ -109,3 +109,6 @@ __all__ += ["Motion", "Program"]
 from ._soave import Topp, topp  # noqa: E402
 
 __all__ += ["Topp", "topp"]
+
+# PDL2 programs (a submodule: soave.pdl.check, soave.pdl.run).
+from . import pdl  # noqa: E402

@@ -563,3 +563,9 @@ def topp(
     per-joint velocity/acceleration limits (asymmetric via vmin/amin); grid default 1000. With
     a robot: torque limits through its inverse dynamics (torque="effort": the model's), and a
     tool-point speed limit tcp_speed [m/s]."""
+
+# --- PDL2 programs (private: the public API is soave.pdl) ---
+def _pdl_check(
+    source: str, file_name: str, lenient: bool, var: Optional[str], var_name: str, axes: int
+) -> list[dict[str, Any]]:
+    """Diagnostics of a program and of its variable file as dicts (see soave.pdl.Diagnostic)."""

@@ -18,6 +18,7 @@ mod errors;
 mod geom;
 mod interp;
 mod motion;
+mod pdl;
 mod plan;
 mod robot;
 mod topp;
@@ -43,5 +44,6 @@ fn _soave(m: &Bound<'_, PyModule>) -> PyResult<()> {
     robot::register(m)?;
     motion::register(m)?;
     topp::register(m)?;
+    pdl::register(m)?;
     Ok(())
 }
