@@ -26,6 +26,7 @@ mod path;
 mod plot;
 mod profile;
 mod robot;
+mod view;
 
 /// Robot trajectory planning: timing laws, interpolation, paths, robot models.
 #[derive(Parser)]
@@ -47,6 +48,8 @@ enum Command {
     Profile(profile::ProfileArgs),
     /// Robot models: built-in arms and URDF/DH models, FK, IK, dynamic scaling.
     Robot(robot::RobotArgs),
+    /// The HTML report of a `soave run` output folder: 3D arm, timeline, plots, moves.
+    View(view::ViewArgs),
 }
 
 /// An error that the user caused through the planning problem (exit 1), as opposed to usage or
@@ -75,6 +78,7 @@ fn main() -> ExitCode {
         Command::Path(a) => path::run(a),
         Command::Profile(a) => profile::run(a),
         Command::Robot(a) => robot::run(a),
+        Command::View(a) => view::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -300,6 +300,13 @@ impl Motion {
             .collect()
     }
 
+    /// Each move's final joint vector: its target (a move that blends out passes near it
+    /// instead of through it).
+    #[must_use]
+    pub fn targets(&self) -> Vec<&[f64]> {
+        self.steps.iter().map(|s| s.qf.as_slice()).collect()
+    }
+
     /// Each blend's start and end on the program's clock.
     #[must_use]
     pub fn blends(&self) -> Vec<BlendTiming> {
