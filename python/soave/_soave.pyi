@@ -512,7 +512,8 @@ class Motion:
     def slowed(self) -> list[dict[str, Any]]:
         """index, factor, for_limits, for_blends of each slowed move."""
     def certificate(self) -> dict[str, Any]:
-        """Per-joint peaks, position range, uses of the limits, torque_points."""
+        """Per-joint peaks (peak_torque: a bound; torque_reached: reached at a point), position
+        range, uses of the limits, torque_points, torque_boxes."""
 
 # Time-optimal path parameterization
 

@@ -152,12 +152,18 @@ def test_torque_certificate_bounds_the_samples():
     p.joint_to(q0 + np.array([0.5, -0.3, 0.4, 0.6, -0.4, 0.8]), fly=100)
     p.joint_to(q0)
     m = p.plan()
-    s = m.sample(0.002)
+    s = m.sample(0.0005)
     tau = np.array([robot.rnea(q, v, a) for q, v, a in zip(s["q"], s["qd"], s["qdd"])])
     c = m.certificate()
-    assert np.all(np.abs(tau).max(axis=0) <= c["peak_torque"] * (1 + 1e-9) + 1e-9)
-    assert c["torque_points"] >= len(s["t"])
-    assert np.all(c["torque_use"] == pytest.approx(c["peak_torque"] / robot.limits["effort"]))
+    most = np.abs(tau).max(axis=0)
+    # a bound: above every sample, within 0.5 % of the effort limit of them and of a reached torque
+    effort = np.asarray(robot.limits["effort"])
+    assert np.all(most <= c["peak_torque"])
+    assert np.all(c["peak_torque"] - most <= 0.005 * effort + 1e-9)
+    assert np.all(c["torque_reached"] <= c["peak_torque"])
+    assert np.all(c["peak_torque"] - c["torque_reached"] <= 0.005 * effort + 1e-9)
+    assert 0 < c["torque_boxes"] and c["torque_points"] < m.duration / 0.002
+    assert np.all(c["torque_use"] == pytest.approx(c["peak_torque"] / effort))
 
 
 def test_errors_name_the_move():

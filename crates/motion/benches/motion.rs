@@ -1,6 +1,6 @@
 //! Criterion benchmark of the sequencer: a 20-move blended program on the default arm, planned
-//! with its certificate (blends, exact kinematic peaks, RNEA torques on the 2 ms grid), and one
-//! evaluation of the planned motion.
+//! with its certificate (blends, exact kinematic peaks, the torque bound by branch and bound on
+//! interval inverse dynamics), and one evaluation of the planned motion.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
@@ -45,13 +45,6 @@ fn bench(c: &mut Criterion) {
     let p = build();
     c.bench_function("motion/20_joint_moves_blended_plan", |b| {
         b.iter(|| p.plan().map(|m| m.duration()))
-    });
-    // The same program with a 0.2 s grid: what planning costs besides the torque grid (the
-    // certificate's RNEA points are ~1% of the 2 ms grid's).
-    let mut coarse = build();
-    coarse.set_period(0.2).expect("period");
-    c.bench_function("motion/20_joint_moves_blended_plan_grid_200ms", |b| {
-        b.iter(|| coarse.plan().map(|m| m.duration()))
     });
     let m = p.plan().expect("plan");
     let mut ws = Workspace::new(&robot);

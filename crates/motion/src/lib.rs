@@ -26,6 +26,7 @@ pub mod motion;
 pub mod profile;
 pub mod program;
 pub mod segment;
+pub mod torque;
 mod window;
 
 pub use error::{Error, Result};

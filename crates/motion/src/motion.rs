@@ -1,9 +1,10 @@
 //! A planned program: one exact joint trajectory, its timing and its limit certificate.
 
 use crate::error::{Error, Result};
-use crate::program::{blend_state, Step};
+use crate::program::{blend_state, Body, Step};
 use crate::segment::{JointState, Workspace};
-use crate::window::Extremes;
+use crate::torque::{self, CubicWindow};
+use crate::window::{Extremes, Term};
 use rayon::prelude::*;
 use soave_robot::{JointKind, Model, Transform};
 use std::sync::Arc;
@@ -68,9 +69,14 @@ pub struct Certificate {
     pub peak_acceleration: Vec<f64>,
     /// Peak |jerk| inside the pieces (0 for laws without jerk, such as the trapezoid).
     pub peak_jerk: Vec<f64>,
-    /// Peak |torque| [N·m or N] (rigid bodies, gravity, friction, armature) on the control
-    /// period's grid plus both sides of every break.
+    /// Peak |torque| [N·m or N] (rigid bodies, gravity, friction, armature): over joint moves
+    /// and their blends a rigorous upper bound (interval inverse dynamics, branch and bound,
+    /// within [`crate::torque::TOLERANCE`] of the effort limit above `torque_reached`); over
+    /// other segments the largest on the control period's grid plus both sides of every break.
     pub peak_torque: Vec<f64>,
+    /// Largest |torque| computed at a point of the motion (a torque the motion reaches;
+    /// `peak_torque` is at least this).
+    pub torque_reached: Vec<f64>,
     /// Lowest q reached.
     pub min_position: Vec<f64>,
     /// Highest q reached.
@@ -83,6 +89,8 @@ pub struct Certificate {
     pub torque_use: Vec<f64>,
     /// Number of points where the torque was computed.
     pub torque_points: usize,
+    /// Number of interval enclosures of the torque (time boxes of the branch and bound).
+    pub torque_boxes: usize,
 }
 
 impl Certificate {
@@ -162,12 +170,14 @@ impl Motion {
                 peak_acceleration: kinematic.acceleration,
                 peak_jerk: kinematic.jerk,
                 peak_torque: vec![0.0; dof],
+                torque_reached: vec![0.0; dof],
                 min_position: kinematic.qmin,
                 max_position: kinematic.qmax,
                 velocity_use: vec![0.0; dof],
                 acceleration_use: vec![0.0; dof],
                 torque_use: vec![0.0; dof],
                 torque_points: 0,
+                torque_boxes: 0,
             },
             slowed,
         };
@@ -183,21 +193,100 @@ impl Motion {
         Ok(m)
     }
 
-    /// Peak torques on the control period's grid plus both sides of every break.
+    /// The torque part of the certificate: joint moves and their blends by the branch and
+    /// bound of [`crate::torque`] (a rigorous bound), other segments on the control period's
+    /// grid plus both sides of every break (sampled).
     fn torques(&mut self) -> Result<()> {
-        let mut times = soave_traj::grid(0.0, self.duration, self.period)?;
-        for (i, step) in self.steps.iter().enumerate() {
-            for b in step.segment().breaks() {
-                let t = self.starts[i] + b * self.scales[i];
+        let dof = self.model.dof();
+        let mut windows = Vec::new();
+        let mut sampled = vec![false; self.pieces.len()];
+        for (k, piece) in self.pieces.iter().enumerate() {
+            let t0 = self.piece_starts[k];
+            let t1 = self
+                .piece_starts
+                .get(k + 1)
+                .copied()
+                .unwrap_or(self.duration);
+            let joint = |i: usize| match &self.steps[i].body {
+                Body::Joint(mv, _) => Some(mv),
+                Body::Other(_) => None,
+            };
+            match *piece {
+                Piece::Solo(i) => match joint(i) {
+                    Some(mv) => {
+                        let s = self.starts[i];
+                        let term = Term {
+                            mv,
+                            scale: self.scales[i],
+                            offset: 0.0,
+                        };
+                        CubicWindow::collect(
+                            &[term],
+                            &self.steps[i].qi,
+                            s,
+                            t0 - s,
+                            t1 - s,
+                            &mut windows,
+                        );
+                    }
+                    None => sampled[k] = true,
+                },
+                Piece::Blend(i) => match (joint(i), joint(i + 1)) {
+                    (Some(ma), Some(mb)) => {
+                        let s = self.starts[i];
+                        let terms = [
+                            Term {
+                                mv: ma,
+                                scale: self.scales[i],
+                                offset: 0.0,
+                            },
+                            Term {
+                                mv: mb,
+                                scale: self.scales[i + 1],
+                                offset: self.starts[i + 1] - s,
+                            },
+                        ];
+                        CubicWindow::collect(
+                            &terms,
+                            &self.steps[i].qi,
+                            s,
+                            t0 - s,
+                            t1 - s,
+                            &mut windows,
+                        );
+                    }
+                    _ => sampled[k] = true,
+                },
+            }
+        }
+        let limits: Vec<f64> = self
+            .model
+            .joints()
+            .iter()
+            .map(|j| j.limits.effort)
+            .collect();
+        let mut data = self.model.data();
+        let b = torque::bound(&self.model, &mut data, &windows, &limits)?;
+        let mut peak = b.bound;
+        let mut reached = b.reached;
+
+        // The other segments: sampled.
+        let mut times = Vec::new();
+        if sampled.iter().any(|&s| s) {
+            times = soave_traj::grid(0.0, self.duration, self.period)?;
+            for (i, step) in self.steps.iter().enumerate() {
+                for b in step.segment().breaks() {
+                    let t = self.starts[i] + b * self.scales[i];
+                    let eps = 1e-9 * t.abs().max(1.0);
+                    times.extend([t - eps, t + eps]);
+                }
+            }
+            for &t in &self.piece_starts {
                 let eps = 1e-9 * t.abs().max(1.0);
                 times.extend([t - eps, t + eps]);
             }
+            times.retain(|&t| (0.0..=self.duration).contains(&t) && sampled[self.piece_at(t)]);
         }
-        for &t in &self.piece_starts {
-            let eps = 1e-9 * t.abs().max(1.0);
-            times.extend([t - eps, t + eps]);
-        }
-        times.retain(|t| (0.0..=self.duration).contains(t));
         // The grid splits into ranges that threads share (each with its own workspace); the
         // peaks do not depend on the split.
         let parts = soave_traj::parallel::threads()
@@ -207,8 +296,8 @@ impl Motion {
         let chunk = times.len().div_ceil(parts).max(1);
         let run = |ts: &[f64]| -> Result<Vec<f64>> {
             let mut ws = Workspace::new(&this.model);
-            let mut s = JointState::zeros(this.model.dof());
-            let mut peak = vec![0.0; this.model.dof()];
+            let mut s = JointState::zeros(dof);
+            let mut peak = vec![0.0; dof];
             for &t in ts {
                 this.eval(t, &mut ws, &mut s)?;
                 let tau = soave_robot::rnea(&this.model, &mut ws.data, &s.q, &s.qd, &s.qdd)?;
@@ -220,20 +309,22 @@ impl Motion {
         };
         // The ranges run on rayon's pool, shared by the whole process (no threads started per
         // plan).
-        let results: Vec<Result<Vec<f64>>> = if parts == 1 {
+        let results: Vec<Result<Vec<f64>>> = if parts <= 1 {
             vec![run(&times)]
         } else {
             times.par_chunks(chunk).map(run).collect()
         };
-        let mut peak = vec![0.0; self.model.dof()];
         for r in results {
-            for (p, x) in peak.iter_mut().zip(r?) {
-                *p = f64::max(*p, x);
+            for (j, x) in r?.into_iter().enumerate() {
+                peak[j] = peak[j].max(x);
+                reached[j] = reached[j].max(x);
             }
         }
-        let count = times.len();
-        self.certificate.peak_torque = peak;
-        self.certificate.torque_points = count;
+        let c = &mut self.certificate;
+        c.peak_torque = peak;
+        c.torque_reached = reached;
+        c.torque_points = times.len() + b.points;
+        c.torque_boxes = b.boxes;
         Ok(())
     }
 

@@ -69,11 +69,17 @@ pub(crate) struct Term<'a> {
     pub offset: f64,
 }
 
-/// Exact extremes of `q(u) = base + sum_k h_k sigma_k((u - offset_k) / scale_k)` over
-/// `[u0, u1]`: on every interval between breaks each joint is a cubic, whose velocity peaks at
-/// the ends or at the vertex of its parabola, acceleration at the ends, and position at the ends
-/// or where the velocity vanishes.
-pub(crate) fn analytic(terms: &[Term<'_>], base: &[f64], u0: f64, u1: f64, ex: &mut Extremes) {
+/// The cubic pieces of `q(u) = base + sum_k h_k sigma_k((u - offset_k) / scale_k)` over
+/// `[u0, u1]`: `f(x0, x1, coef)` for every interval between breaks, `coef[j] = [q, qd, qdd,
+/// jerk]` of joint `j` at `x0`, so that `q_j(x0 + tau) = q + tau qd + tau² qdd / 2 + tau³ jerk /
+/// 6` on it.
+pub(crate) fn cubic_pieces(
+    terms: &[Term<'_>],
+    base: &[f64],
+    u0: f64,
+    u1: f64,
+    mut f: impl FnMut(f64, f64, &[[f64; 4]]),
+) {
     let mut cuts: Vec<f64> = Vec::with_capacity(2 + 8 * terms.len());
     cuts.push(u0);
     for t in terms {
@@ -87,11 +93,12 @@ pub(crate) fn analytic(terms: &[Term<'_>], base: &[f64], u0: f64, u1: f64, ex: &
     cuts.push(u1);
     cuts.sort_by(f64::total_cmp);
     let n = base.len();
+    let mut scaled: Vec<[f64; 4]> = Vec::with_capacity(terms.len());
+    let mut coef = vec![[0.0; 4]; n];
     for w in cuts.windows(2) {
         let (x0, x1) = (w[0], w[1]);
-        let len = x1 - x0;
         let mid = 0.5 * (x0 + x1);
-        let mut scaled: Vec<[f64; 4]> = Vec::with_capacity(terms.len());
+        scaled.clear();
         for t in terms {
             let s =
                 t.mv.profile()
@@ -100,14 +107,27 @@ pub(crate) fn analytic(terms: &[Term<'_>], base: &[f64], u0: f64, u1: f64, ex: &
             scaled.push([s[0], s[1] * r, s[2] * r * r, s[3] * r * r * r]);
         }
         for j in 0..n {
-            let (mut q, mut v, mut a, mut jk) = (base[j], 0.0, 0.0, 0.0);
+            let mut c = [base[j], 0.0, 0.0, 0.0];
             for (t, s) in terms.iter().zip(&scaled) {
                 let h = t.mv.displacement()[j];
-                q += h * s[0];
-                v += h * s[1];
-                a += h * s[2];
-                jk += h * s[3];
+                for k in 0..4 {
+                    c[k] += h * s[k];
+                }
             }
+            coef[j] = c;
+        }
+        f(x0, x1, &coef);
+    }
+}
+
+/// Exact extremes of `q(u) = base + sum_k h_k sigma_k((u - offset_k) / scale_k)` over
+/// `[u0, u1]`: on every interval between breaks each joint is a cubic, whose velocity peaks at
+/// the ends or at the vertex of its parabola, acceleration at the ends, and position at the ends
+/// or where the velocity vanishes.
+pub(crate) fn analytic(terms: &[Term<'_>], base: &[f64], u0: f64, u1: f64, ex: &mut Extremes) {
+    cubic_pieces(terms, base, u0, u1, |x0, x1, coef| {
+        let len = x1 - x0;
+        for (j, &[q, v, a, jk]) in coef.iter().enumerate() {
             let vel = |tau: f64| v + tau * (a + 0.5 * tau * jk);
             let pos = |tau: f64| q + tau * (v + tau * (0.5 * a + tau * jk / 6.0));
             let mut vmax = v.abs().max(vel(len).abs());
@@ -143,7 +163,7 @@ pub(crate) fn analytic(terms: &[Term<'_>], base: &[f64], u0: f64, u1: f64, ex: &
                 }
             }
         }
-    }
+    });
 }
 
 /// Extremes over `[u0, u1]` from samples: a grid no coarser than `step` and both sides of each

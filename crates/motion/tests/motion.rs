@@ -566,14 +566,33 @@ fn samples_end_on_the_end_and_torques_are_certified() {
     assert_eq!(*s.time.last().unwrap(), motion.duration());
     assert_eq!(s.q.len(), s.time.len() * 6);
     assert_eq!(s.tcp_position.len(), s.time.len() * 3);
-    // torques of the samples never exceed the certificate's peak (its grid contains them all
-    // but the end and the breaks' neighbours, which it adds)
-    let tau = soave_robot::torques_along(&m, &s.q, &s.qd, &s.qdd, soave_robot::Terms::ALL).unwrap();
+    // The certificate's torque is a bound: the torques of samples 0.1 ms apart never exceed it,
+    // and it is within the tolerance (0.5 % of the effort limit) of what they reach, found with
+    // far fewer RNEA evaluations than the 2 ms grid has points.
+    let dense = motion.sample(1e-4).unwrap();
+    let tau =
+        soave_robot::torques_along(&m, &dense.q, &dense.qd, &dense.qdd, soave_robot::Terms::ALL)
+            .unwrap();
     let c = motion.certificate();
+    let mut most = [0.0f64; 6];
     for (k, t) in tau.iter().enumerate() {
-        assert!(t.abs() <= c.peak_torque[k % 6] * (1.0 + 1e-9) + 1e-9);
+        assert!(t.abs() <= c.peak_torque[k % 6]);
+        most[k % 6] = most[k % 6].max(t.abs());
     }
-    assert!(c.torque_points >= s.time.len());
+    for j in 0..6 {
+        let lim = m.joints()[j].limits.effort;
+        assert!(lim.is_finite());
+        let slack = c.peak_torque[j] - most[j];
+        assert!(
+            slack <= soave_motion::torque::TOLERANCE * lim + 1e-9,
+            "joint {j}: bound {} vs sampled {} (limit {lim})",
+            c.peak_torque[j],
+            most[j]
+        );
+        assert!(c.torque_reached[j] <= c.peak_torque[j]);
+        assert!(c.torque_reached[j] >= most[j] - soave_motion::torque::TOLERANCE * lim);
+    }
+    assert!(c.torque_points + c.torque_boxes < s.time.len(), "{c:?}");
     assert!(c.peak_torque[1] > 1.0);
 }
 
@@ -675,5 +694,71 @@ fn a_blend_is_never_slower_than_stopping() {
             a[0] <= m.joints()[0].limits.acceleration * (1.0 + 1e-9),
             "h {h}"
         );
+    }
+}
+
+#[test]
+fn the_torque_bound_holds_between_samples_for_random_double_s_and_trapezoid_programs() {
+    // Seeded random programs of the PUMA 560 (friction, armature) and the UR5e: the torques of
+    // samples 0.2 ms apart never exceed the bound, which stays within the tolerance of them.
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    for name in ["puma560", "ur5e"] {
+        let m = soave_robot::builtin(name).unwrap();
+        for case in 0..sweep(400).max(3) {
+            let rand_q = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+                m.joints()
+                    .iter()
+                    .map(|j| {
+                        let (lo, hi) = (j.limits.lower.max(-2.0), j.limits.upper.min(2.0));
+                        lo + (hi - lo) * rng.random::<f64>()
+                    })
+                    .collect()
+            };
+            let mut p = Program::new(&m, &rand_q(&mut rng)).unwrap();
+            for k in 0..4 {
+                let law = if (case + k) % 2 == 0 {
+                    ProfileKind::DoubleS {
+                        jerk_time: rng.random_range(0.05..0.3),
+                    }
+                } else {
+                    ProfileKind::Trapezoid
+                };
+                let o = MoveOptions {
+                    speed: rng.random_range(30.0..100.0),
+                    law,
+                    end: if k < 3 {
+                        End::Fly {
+                            percent: rng.random_range(0.0..100.0),
+                        }
+                    } else {
+                        End::Fine
+                    },
+                    ..MoveOptions::default()
+                };
+                p.joint_to(&rand_q(&mut rng), &o).unwrap();
+            }
+            let motion = p.plan().unwrap();
+            let s = motion.sample(2e-4).unwrap();
+            let tau = soave_robot::torques_along(&m, &s.q, &s.qd, &s.qdd, soave_robot::Terms::ALL)
+                .unwrap();
+            let c = motion.certificate();
+            let mut most = vec![0.0f64; 6];
+            for (k, t) in tau.iter().enumerate() {
+                assert!(
+                    t.abs() <= c.peak_torque[k % 6],
+                    "{name} case {case} joint {}: {t} over the bound {}",
+                    k % 6,
+                    c.peak_torque[k % 6]
+                );
+                most[k % 6] = most[k % 6].max(t.abs());
+            }
+            for j in 0..6 {
+                let tol = soave_motion::torque::TOLERANCE * m.joints()[j].limits.effort;
+                assert!(
+                    c.peak_torque[j] - most[j] <= tol + 1e-9,
+                    "{name} {case} {j}"
+                );
+            }
+        }
     }
 }

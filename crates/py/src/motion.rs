@@ -671,8 +671,10 @@ impl PyMotion {
     }
 
     /// The limit certificate: dict of per-joint arrays peak_velocity, peak_acceleration,
-    /// peak_jerk, peak_torque, min_position, max_position, velocity_use, acceleration_use,
-    /// torque_use (peak / limit, 0 where no limit), and torque_points (int).
+    /// peak_jerk, peak_torque (a bound over joint moves and blends), torque_reached (the largest
+    /// torque computed at a point), min_position, max_position, velocity_use,
+    /// acceleration_use, torque_use (peak / limit, 0 where no limit), and torque_points,
+    /// torque_boxes (ints).
     fn certificate<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = self.inner.certificate();
         let d = PyDict::new(py);
@@ -697,7 +699,13 @@ impl PyMotion {
             PyArray1::from_slice(py, &c.acceleration_use)
         )?;
         set!(d, "torque_use", PyArray1::from_slice(py, &c.torque_use))?;
+        set!(
+            d,
+            "torque_reached",
+            PyArray1::from_slice(py, &c.torque_reached)
+        )?;
         set!(d, "torque_points", c.torque_points)?;
+        set!(d, "torque_boxes", c.torque_boxes)?;
         Ok(d)
     }
 }
