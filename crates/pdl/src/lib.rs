@@ -24,6 +24,7 @@ pub mod lsv;
 pub mod output;
 mod parser;
 pub mod run;
+pub mod sim;
 pub mod tables;
 pub mod types;
 

@@ -1,0 +1,1270 @@
+//! The simulated arm: [`SimArm`] implements [`Arm`] on soave-motion's [`Program`] for a
+//! [`soave_robot::Model`] (a built-in arm or a URDF), with the execution model of spec §10.
+//!
+//! Every queued move is planned when it is queued (so that an unreachable target is an error
+//! at its statement), and timed from the motion layer's own durations: a move that stops is
+//! laid after the previous one and its settling, and a chain of moves that blend is planned as
+//! one small [`Program`] to give the blends' times. The certified [`Motion`] of the whole run is
+//! planned once, in [`Arm::finish`]; its times equal the ones reported while queueing (tested).
+//!
+//! Time model (docs/pdl2.md, "The simulated arm"):
+//!
+//! ```text
+//! MOVE             resume = end + settle          (settle: SETTLE model below, R6 past $TOL_TOUT)
+//! MOVE ... ADVANCE resume = queued                (queued = now, or when the queue has room)
+//! MOVEFLY ADVANCE  resume = queued; blends when the next move is queued by the fly start
+//! MOVEFLY          resume = fly start = end - $FLY_PER % of the deceleration (FLY_NORM)
+//!                                     = end - the whole deceleration (FLY_CART)
+//! settle           = tau ln(e0 / tol) when e0 > tol, else 0;  e0 = tau v_peak
+//! ```
+//!
+//! with `tau` = [`SETTLE_TIME_CONSTANT`] (a first-order servo lags its reference by `tau v` at
+//! speed `v`, and that error decays as `exp(-t / tau)` once the reference stops), `v_peak` the
+//! move's peak TCP speed (FINE, COARSE) or each joint's peak speed (JNT_FINE, JNT_COARSE).
+
+use crate::arm::{
+    Arm, ArmFault, ArmRecord, Destination, FlyTraj, FlyType, MoveCommand, MoveKind, MoveSettings,
+    MoveSpan, OrntType, Queued, RelFrame, SpdOpt, Target, TermType,
+};
+use soave_geom::PoseLimits;
+use soave_motion::cartesian::{CartesianMove, CartesianOptions, OrientationMode};
+use soave_motion::frames::{self, Frames, RelativeTo};
+use soave_motion::{
+    End, JointLimitsView, JointMove, JointState, Motion, MoveOptions, ProfileKind, Program,
+    Segment, Workspace,
+};
+use soave_robot::nalgebra::Vector3;
+use soave_robot::{Configuration, JointKind, Model, Transform};
+use std::sync::Arc;
+
+/// Time constant of the simulated servo [s]: the tracking error at speed `v` is `tau v`, and it
+/// decays as `exp(-t / tau)` after the reference stops (see the module docs).
+pub const SETTLE_TIME_CONSTANT: f64 = 0.02;
+
+/// Linear acceleration of Cartesian moves at 100 % acceleration override [m/s²] (default of
+/// [`SimArm::set_cartesian_accelerations`]): low enough that the PUMA 560, whose joints
+/// accelerate at 40–90 °/s², runs and blends Cartesian moves without the motion layer slowing
+/// them for its joint limits.
+pub const LINEAR_ACCELERATION: f64 = 0.2;
+
+/// Rotational acceleration of Cartesian moves at 100 % acceleration override [rad/s²] (as
+/// [`LINEAR_ACCELERATION`]).
+pub const ANGULAR_ACCELERATION: f64 = 1.0;
+
+/// The Cartesian limits that `$SPD_OPT` leaves free (SPD_LIN frees the rotation, SPD_ROT the
+/// translation, SPD_JNT both): high enough never to bind on an arm, so that the other limit,
+/// or the joints' limits through the motion layer's uniform slowdown, set the duration.
+/// Linear speed [m/s], linear acceleration [m/s²], angular speed [rad/s], angular
+/// acceleration [rad/s²].
+pub const FREE_LIMITS: [f64; 4] = [10.0, 100.0, 30.0, 300.0];
+
+/// The code of a motion setting the simulated arm cannot use (an override outside `(0, 100]`,
+/// a queue depth of 0, a negative tolerance, an orientation mode the motion layer lacks).
+pub const CODE_SETTING: &str = "R3";
+/// The code of an unreachable destination, a joint limit, a singularity or a blend that
+/// cannot be made.
+pub const CODE_UNREACHABLE: &str = "R4";
+/// The code of a settling that takes longer than `$TOL_TOUT`.
+pub const CODE_SETTLE: &str = "R6";
+
+/// Times closer than this are equal [s] (rounding of sums of durations).
+const TIME_EPS: f64 = 1e-9;
+
+/// The control period [s] of the plans that only time a chain of joint moves (see
+/// `SimArm::chain_program`).
+const TIMING_PERIOD: f64 = 1e3;
+
+/// Points at which a move is sampled for its peak speeds (the settle model), besides its
+/// breaks.
+const SETTLE_SAMPLES: usize = 64;
+
+/// A segment shared between the chain plans and the final plan.
+#[derive(Debug, Clone)]
+struct Shared(Arc<dyn Segment>);
+
+impl Segment for Shared {
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+    fn duration(&self) -> f64 {
+        self.0.duration()
+    }
+    fn kind(&self) -> &'static str {
+        self.0.kind()
+    }
+    fn eval(&self, t: f64, ws: &mut Workspace, out: &mut JointState) -> soave_motion::Result<()> {
+        self.0.eval(t, ws, out)
+    }
+    fn breaks(&self) -> Vec<f64> {
+        self.0.breaks()
+    }
+    fn ramps(&self) -> (f64, f64) {
+        self.0.ramps()
+    }
+}
+
+/// How a move is settled after it stops.
+#[derive(Debug, Clone, Copy)]
+struct Settle {
+    term: TermType,
+    tol_fine: f64,
+    tol_coarse: f64,
+    tol_jnt_fine: f64,
+    tol_jnt_coarse: f64,
+    tol_tout: f64,
+}
+
+/// One queued move.
+#[derive(Debug, Clone)]
+struct Rec {
+    /// How messages name the destination.
+    label: String,
+    seg: Arc<dyn Segment>,
+    /// Joint moves planned by the program (exact peaks, ramps derated in blends), with their
+    /// overrides; `None`: pushed as a segment.
+    joint: Option<MoveOptions>,
+    /// The ending asked for (`End::Fine` for MOVE or a fly without a zone).
+    end: End,
+    qf: Vec<f64>,
+    frames: Frames,
+    kin: Arc<Model>,
+    settle_spec: Settle,
+    /// Start and end [s] as planned so far.
+    start: f64,
+    finish: f64,
+    /// Whether the ending is decided: `blends` is then true when it blends into the next move.
+    decided: bool,
+    blends: bool,
+    /// Settling time once it stops [s].
+    settle: f64,
+}
+
+/// A run of moves each of which (but the last) blends into the next.
+#[derive(Debug, Clone)]
+struct Chain {
+    /// The first move's start [s].
+    t0: f64,
+    first: usize,
+    last: usize,
+    /// The chain planned (two moves or more).
+    motion: Option<Motion>,
+}
+
+/// A destination as a world TCP pose, the configuration it asks for, and its joints when it
+/// was given as joints.
+type TargetPose = (Transform, Option<Configuration>, Option<Vec<f64>>);
+
+/// A planned move: its segment, the options of a joint move that the program plans itself,
+/// and the joints where it ends.
+type Planned = (Arc<dyn Segment>, Option<MoveOptions>, Vec<f64>);
+
+/// One step of the final program.
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    Move(usize),
+    Dwell(f64),
+}
+
+/// The simulated arm: a [`soave_robot::Model`] driven through soave-motion (spec §10).
+///
+/// ```
+/// use std::sync::Arc;
+/// use soave_pdl::arm::Arm;
+/// let model = Arc::new(soave_robot::builtin("puma560")?);
+/// let mut arm = soave_pdl::sim::SimArm::at_home(model, 0.002)?;
+/// assert_eq!(arm.axes(), 6);
+/// assert_eq!(arm.idle_at(1.5).unwrap(), 1.5);
+/// # Ok::<(), soave_motion::Error>(())
+/// ```
+#[derive(Debug)]
+pub struct SimArm {
+    model: Arc<Model>,
+    period: f64,
+    q0: Vec<f64>,
+    tau: f64,
+    /// Linear [m/s²] and rotational [rad/s²] acceleration of Cartesian moves at 100 %.
+    cart_acc: [f64; 2],
+    /// Models with a `$BASE` and `$TOOL` in force (the last few).
+    kins: Vec<Arc<Model>>,
+    recs: Vec<Rec>,
+    steps: Vec<Step>,
+    chains: Vec<Chain>,
+    ws: Workspace,
+    state: JointState,
+}
+
+/// The home posture used when the caller gives none: for the PUMA 560 `(0, 0.8, -0.8, 0, 0.5,
+/// 0)` rad (arm raised, elbow bent, wrist bent: away from every singularity), for the UR5e
+/// `(0, -pi/2, pi/2, -pi/2, -pi/2, 0)` (UR's upright home); for any other arm each joint at 0,
+/// or at the middle of its range where 0 is outside it.
+#[must_use]
+pub fn home(model: &Model) -> Vec<f64> {
+    use std::f64::consts::FRAC_PI_2;
+    match model.name() {
+        "puma560" => vec![0.0, 0.8, -0.8, 0.0, 0.5, 0.0],
+        "ur5e" => vec![0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0],
+        _ => model
+            .joints()
+            .iter()
+            .map(|j| {
+                let (lo, hi) = (j.limits.lower, j.limits.upper);
+                if (lo..=hi).contains(&0.0) {
+                    0.0
+                } else if lo.is_finite() && hi.is_finite() {
+                    0.5 * (lo + hi)
+                } else if lo.is_finite() {
+                    lo
+                } else {
+                    hi
+                }
+            })
+            .collect(),
+    }
+}
+
+fn fault_setting(name: &str, value: impl std::fmt::Display, allowed: &str) -> ArmFault {
+    ArmFault::new(CODE_SETTING, format!("{name} = {value}: {allowed}"))
+}
+
+fn unreachable(message: impl Into<String>) -> ArmFault {
+    ArmFault::new(CODE_UNREACHABLE, message)
+}
+
+/// An error of the motion layer as a fault about the move to `label`.
+fn motion_fault(label: &str, e: &soave_motion::Error) -> ArmFault {
+    match e {
+        soave_motion::Error::Move {
+            message, fraction, ..
+        } => {
+            let at = fraction
+                .filter(|f| *f > 0.0 && *f < 1.0)
+                .map(|f| format!(" (at {:.1} % of the path)", 100.0 * f))
+                .unwrap_or_default();
+            unreachable(format!("the move to {label} cannot be made: {message}{at}"))
+        }
+        soave_motion::Error::InvalidInput { .. } => ArmFault::new(
+            CODE_SETTING,
+            format!("the move to {label} cannot be planned: {e}"),
+        ),
+        e => unreachable(format!("the move to {label} cannot be made: {e}")),
+    }
+}
+
+fn robot_fault(label: &str, e: &soave_robot::Error) -> ArmFault {
+    match e {
+        soave_robot::Error::InvalidInput { .. } | soave_robot::Error::InvalidParameter { .. } => {
+            ArmFault::new(CODE_SETTING, format!("{label}: {e}"))
+        }
+        e => unreachable(format!("{label} is unreachable: {e}")),
+    }
+}
+
+fn rel_frame(f: RelFrame) -> RelativeTo {
+    match f {
+        RelFrame::Tool => RelativeTo::Tool,
+        RelFrame::Base => RelativeTo::Base,
+        RelFrame::User => RelativeTo::User,
+    }
+}
+
+fn check_frame(name: &str, t: &Transform) -> Result<(), ArmFault> {
+    let m = t.to_homogeneous();
+    if let Some(x) = m.iter().find(|x| !x.is_finite()) {
+        return Err(fault_setting(name, x, "every element must be finite"));
+    }
+    let r = t.rotation.matrix();
+    let err = (r.transpose() * r - soave_robot::nalgebra::Matrix3::identity())
+        .abs()
+        .max();
+    if err > 1e-9 || r.determinant() <= 0.0 {
+        return Err(fault_setting(
+            name,
+            format!("a rotation with |R^T R - I| = {err:.3e}"),
+            "must be a proper rotation",
+        ));
+    }
+    Ok(())
+}
+
+fn fmt_pose(p: &Transform) -> String {
+    let t = p.translation.vector * 1000.0;
+    format!("({:.3}, {:.3}, {:.3}) mm", t.x, t.y, t.z)
+}
+
+/// Checks the settings a move uses; returns its ending.
+fn check_settings(s: &MoveSettings, fly: bool, kind: MoveKind) -> Result<End, ArmFault> {
+    for (name, v) in [
+        ("speed override", s.speed_override),
+        ("acceleration override", s.acc_override),
+        ("deceleration override", s.dec_override),
+    ] {
+        if !(v.is_finite() && v > 0.0 && v <= 100.0) {
+            return Err(fault_setting(name, v, "must be in (0, 100] %"));
+        }
+    }
+    for (name, v) in [
+        ("$TOL_FINE", s.tol_fine),
+        ("$TOL_COARSE", s.tol_coarse),
+        ("$TOL_JNT_FINE", s.tol_jnt_fine),
+        ("$TOL_JNT_COARSE", s.tol_jnt_coarse),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(fault_setting(name, v, "must be finite and >= 0"));
+        }
+    }
+    if s.tol_tout.is_nan() || s.tol_tout < 0.0 {
+        return Err(fault_setting("$TOL_TOUT", s.tol_tout, "must be >= 0 [s]"));
+    }
+    if s.queue_depth == 0 {
+        return Err(fault_setting(
+            "$NUM_MB_AHEAD",
+            0,
+            "must be at least 1 (moves that may wait in the queue)",
+        ));
+    }
+    if kind != MoveKind::Joint {
+        for (name, v) in [("$LIN_SPD", s.lin_spd), ("$ROT_SPD", s.rot_spd)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(fault_setting(name, v, "must be finite and > 0"));
+            }
+        }
+        if matches!(s.ornt_type, OrntType::EulWorld | OrntType::WristJnt) {
+            return Err(fault_setting(
+                "$ORNT_TYPE",
+                format!("{:?}", s.ornt_type),
+                "the simulated arm interpolates RS_WORLD and RS_TRAJ only",
+            ));
+        }
+    }
+    for (name, t) in [
+        ("$BASE", &s.base),
+        ("$TOOL", &s.tool),
+        ("$UFRAME", &s.uframe),
+    ] {
+        check_frame(name, t)?;
+    }
+    if !fly {
+        return Ok(End::Fine);
+    }
+    match s.fly_type {
+        FlyType::Norm => {
+            if !(s.fly_per.is_finite() && (0.0..=100.0).contains(&s.fly_per)) {
+                return Err(fault_setting("$FLY_PER", s.fly_per, "must be in 0..=100 %"));
+            }
+            Ok(End::Fly { percent: s.fly_per })
+        }
+        FlyType::Cart => match s.fly_traj {
+            FlyTraj::Pass => Err(fault_setting(
+                "$FLY_TRAJ",
+                "FLY_PASS",
+                "a blend through the point is not simulated (use FLY_TOL, FLY_FROM or FLY_AUTO)",
+            )),
+            FlyTraj::Auto => {
+                if !(s.fly_per.is_finite() && (0.0..=100.0).contains(&s.fly_per)) {
+                    return Err(fault_setting("$FLY_PER", s.fly_per, "must be in 0..=100 %"));
+                }
+                Ok(End::Fly { percent: s.fly_per })
+            }
+            FlyTraj::Tol | FlyTraj::From => {
+                if s.fly_dist.is_nan() {
+                    return Err(fault_setting(
+                        "$FLY_DIST",
+                        s.fly_dist,
+                        "must be a number [m]",
+                    ));
+                }
+                if s.fly_dist <= 0.0 {
+                    Ok(End::Fine)
+                } else if s.fly_dist.is_finite() {
+                    Ok(End::FlyDistance {
+                        distance: s.fly_dist,
+                    })
+                } else {
+                    Err(fault_setting("$FLY_DIST", s.fly_dist, "must be finite [m]"))
+                }
+            }
+        },
+    }
+}
+
+/// The Cartesian options of a move (spec §10 rule 10).
+fn cartesian_options(s: &MoveSettings, period: f64, acc: [f64; 2]) -> CartesianOptions {
+    let k = s.speed_override / 100.0;
+    let ka = s.acc_override.min(s.dec_override) / 100.0;
+    let [fv, fa, fw, fwa] = FREE_LIMITS;
+    let lin = (s.lin_spd * k, acc[0] * ka);
+    let rot = (s.rot_spd * k, acc[1] * ka);
+    let ((v, a), (w, wa)) = match s.spd_opt {
+        SpdOpt::Const => (lin, rot),
+        SpdOpt::Lin => (lin, (fw, fwa)),
+        SpdOpt::Rot => ((fv, fa), rot),
+        SpdOpt::Jnt => ((fv, fa), (fw, fwa)),
+    };
+    let mut o = CartesianOptions::new(PoseLimits {
+        max_linear_velocity: v,
+        max_linear_acceleration: a,
+        max_angular_velocity: w,
+        max_angular_acceleration: wa,
+    });
+    o.orientation = match s.ornt_type {
+        OrntType::RsTraj => OrientationMode::PathRelative,
+        _ => OrientationMode::AxisAngle,
+    };
+    o.period = period;
+    o
+}
+
+fn parse_config(config: &str, label: &str) -> Result<Option<Configuration>, ArmFault> {
+    if config.trim().is_empty() {
+        return Ok(None);
+    }
+    config.parse::<Configuration>().map(Some).map_err(|e| {
+        ArmFault::new(
+            CODE_SETTING,
+            format!("the configuration {config:?} of {label}: {e}"),
+        )
+    })
+}
+
+impl SimArm {
+    /// A simulated `model` starting at rest at `q0`, with the control period `period` [s]
+    /// (the trajectory's sampling and the motion layer's limit grid).
+    ///
+    /// # Errors
+    /// [`soave_motion::Error`] naming `q0` (wrong length, not finite, outside the limits) or
+    /// `period` (not finite and > 0).
+    pub fn new(model: Arc<Model>, q0: &[f64], period: f64) -> soave_motion::Result<Self> {
+        let mut p = Program::with_shared_model(Arc::clone(&model), q0)?;
+        p.set_period(period)?;
+        let ws = Workspace::new(&model);
+        let state = JointState::zeros(model.dof());
+        Ok(Self {
+            model,
+            period,
+            q0: q0.to_vec(),
+            tau: SETTLE_TIME_CONSTANT,
+            cart_acc: [LINEAR_ACCELERATION, ANGULAR_ACCELERATION],
+            kins: Vec::new(),
+            recs: Vec::new(),
+            steps: Vec::new(),
+            chains: Vec::new(),
+            ws,
+            state,
+        })
+    }
+
+    /// As [`SimArm::new`] at the arm's [`home`] posture.
+    ///
+    /// # Errors
+    /// As [`SimArm::new`].
+    pub fn at_home(model: Arc<Model>, period: f64) -> soave_motion::Result<Self> {
+        let q0 = home(&model);
+        Self::new(model, &q0, period)
+    }
+
+    /// The joints the arm starts at.
+    #[must_use]
+    pub fn start(&self) -> &[f64] {
+        &self.q0
+    }
+
+    /// The arm's model.
+    #[must_use]
+    pub fn model(&self) -> &Arc<Model> {
+        &self.model
+    }
+
+    /// Sets the servo time constant of the settle model [s] (default
+    /// [`SETTLE_TIME_CONSTANT`]); 0 settles at once.
+    ///
+    /// # Errors
+    /// [`ArmFault`] (R3) for a value that is not finite and >= 0.
+    pub fn set_settle_time_constant(&mut self, tau: f64) -> Result<(), ArmFault> {
+        if !(tau.is_finite() && tau >= 0.0) {
+            return Err(fault_setting(
+                "settle time constant",
+                tau,
+                "must be finite and >= 0 [s]",
+            ));
+        }
+        self.tau = tau;
+        Ok(())
+    }
+
+    /// Sets the acceleration of Cartesian moves at 100 % acceleration override: linear
+    /// [m/s²] and rotational [rad/s²] (defaults [`LINEAR_ACCELERATION`],
+    /// [`ANGULAR_ACCELERATION`]). PDL2's subset has no variable for them.
+    ///
+    /// # Errors
+    /// [`ArmFault`] (R3) for a value that is not finite and > 0.
+    pub fn set_cartesian_accelerations(
+        &mut self,
+        linear: f64,
+        angular: f64,
+    ) -> Result<(), ArmFault> {
+        for (name, v) in [
+            ("linear acceleration", linear),
+            ("angular acceleration", angular),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(fault_setting(name, v, "must be finite and > 0"));
+            }
+        }
+        self.cart_acc = [linear, angular];
+        Ok(())
+    }
+
+    /// The model with `base` and `tool` in force.
+    fn kin(&mut self, base: &Transform, tool: &Transform) -> Arc<Model> {
+        if let Some(k) = self
+            .kins
+            .iter()
+            .find(|k| k.base() == base && k.tool() == tool)
+        {
+            return Arc::clone(k);
+        }
+        let mut m = (*self.model).clone();
+        m.set_base(*base);
+        m.set_tool(*tool);
+        let k = Arc::new(m);
+        if self.kins.len() >= 8 {
+            self.kins.remove(0);
+        }
+        self.kins.push(Arc::clone(&k));
+        k
+    }
+
+    /// The joints where the last queued move ends.
+    fn current(&self) -> &[f64] {
+        self.recs.last().map_or(&self.q0, |r| &r.qf)
+    }
+
+    /// How messages name a move's destination.
+    fn label(cmd: &MoveCommand) -> String {
+        match &cmd.target_name {
+            Some(n) => format!("'{n}'"),
+            None => match &cmd.dest {
+                Destination::To(Target::Pose { pose, .. })
+                | Destination::Circular {
+                    to: Target::Pose { pose, .. },
+                    ..
+                }
+                | Destination::Near {
+                    target: Target::Pose { pose, .. },
+                    ..
+                } => format!("the position {} in $UFRAME", fmt_pose(pose)),
+                Destination::To(Target::Joints(q))
+                | Destination::Circular {
+                    to: Target::Joints(q),
+                    ..
+                }
+                | Destination::Near {
+                    target: Target::Joints(q),
+                    ..
+                } => format!("the joint position {q:?}"),
+                Destination::Away { .. } => "the AWAY position".to_string(),
+                Destination::Relative { .. } => "the RELATIVE position".to_string(),
+                Destination::About { .. } => "the ABOUT position".to_string(),
+            },
+        }
+    }
+
+    fn check_joints(&self, q: &[f64], label: &str) -> Result<(), ArmFault> {
+        let n = self.model.dof();
+        if q.len() != n {
+            return Err(ArmFault::new(
+                CODE_SETTING,
+                format!("{label} has {} values, the arm {n} axes", q.len()),
+            ));
+        }
+        if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(ArmFault::new(
+                CODE_SETTING,
+                format!("{label}: axis {} = {v} is not finite", j + 1),
+            ));
+        }
+        self.model.check_limits(q).map_err(|e| match e {
+            soave_robot::Error::JointLimit {
+                joint,
+                name,
+                value,
+                lower,
+                upper,
+            } => unreachable(format!(
+                "{label} is unreachable: axis {} ({name}) = {value:.6} is outside its limits [{lower:.6}, {upper:.6}]",
+                joint + 1
+            )),
+            e => robot_fault(label, &e),
+        })
+    }
+
+    /// A target as a world TCP pose, its configuration and its joints (for a joint value).
+    fn target_pose(
+        &self,
+        t: &Target,
+        kin: &Model,
+        fr: &Frames,
+        label: &str,
+    ) -> Result<TargetPose, ArmFault> {
+        match t {
+            Target::Joints(q) => {
+                self.check_joints(q, label)?;
+                let p = soave_robot::tool_pose(kin, q).map_err(|e| robot_fault(label, &e))?;
+                let c = if kin.analytic_ik().is_some() {
+                    Some(
+                        soave_robot::configuration_of(kin, q)
+                            .map_err(|e| robot_fault(label, &e))?,
+                    )
+                } else {
+                    None
+                };
+                Ok((p, c, Some(q.clone())))
+            }
+            Target::Pose { pose, config } => {
+                check_frame(label, pose)?;
+                let c = parse_config(config, label)?;
+                Ok((fr.to_world(pose), c, None))
+            }
+        }
+    }
+
+    /// The joints of a world TCP pose: with `config`, or nearest `near`.
+    fn ik(
+        kin: &Model,
+        world: &Transform,
+        config: Option<&Configuration>,
+        near: &[f64],
+        label: &str,
+    ) -> Result<Vec<f64>, ArmFault> {
+        let r = match config {
+            Some(c) if kin.analytic_ik().is_some() => {
+                soave_robot::ik_config(kin, world, c).map(|q| q.to_vec())
+            }
+            Some(c) => {
+                return Err(ArmFault::new(
+                    CODE_SETTING,
+                    format!(
+                        "{label}: the configuration '{c}' needs an arm with a closed-form solver; {:?} has none (use '')",
+                        kin.name()
+                    ),
+                ))
+            }
+            None => soave_robot::ik_nearest(kin, world, near),
+        };
+        r.map_err(|e| match e {
+            soave_robot::Error::JointLimit {
+                joint,
+                name,
+                value,
+                lower,
+                upper,
+            } => unreachable(format!(
+                "{label} at {} is unreachable: axis {} ({name}) would be {value:.6}, outside its limits [{lower:.6}, {upper:.6}]",
+                fmt_pose(world),
+                joint + 1
+            )),
+            e => unreachable(format!("{label} at {} is unreachable: {e}", fmt_pose(world))),
+        })
+    }
+
+    /// The world pose and configuration a relative or pose destination asks for.
+    fn dest_pose(
+        &self,
+        dest: &Destination,
+        kin: &Model,
+        fr: &Frames,
+        qi: &[f64],
+        label: &str,
+    ) -> Result<TargetPose, ArmFault> {
+        let here = || soave_robot::tool_pose(kin, qi).map_err(|e| robot_fault(label, &e));
+        let lift = |e: soave_motion::Error| motion_fault(label, &e);
+        match dest {
+            Destination::To(t) => self.target_pose(t, kin, fr, label),
+            Destination::Near { target, distance } => {
+                let (p, c, q) = self.target_pose(target, kin, fr, label)?;
+                Ok((frames::near(&p, *distance).map_err(lift)?, c, q))
+            }
+            Destination::Away { distance } => {
+                Ok((frames::away(&here()?, *distance).map_err(lift)?, None, None))
+            }
+            Destination::Relative { by, frame } => {
+                let v = Vector3::new(by[0], by[1], by[2]);
+                let p = fr
+                    .translated(&here()?, &v, rel_frame(*frame))
+                    .map_err(lift)?;
+                Ok((p, None, None))
+            }
+            Destination::About { axis, angle, frame } => {
+                let a = Vector3::new(axis[0], axis[1], axis[2]);
+                let p = fr
+                    .rotated(&here()?, &a, *angle, rel_frame(*frame))
+                    .map_err(lift)?;
+                Ok((p, None, None))
+            }
+            Destination::Circular { .. } => Err(ArmFault::new(
+                CODE_SETTING,
+                format!("{label}: a VIA destination needs a CIRCULAR move"),
+            )),
+        }
+    }
+
+    /// Plans the move's segment from `qi`: the segment, the joint move's options (when the
+    /// program plans it) and the joints where it ends.
+    fn plan_segment(
+        &mut self,
+        cmd: &MoveCommand,
+        kin: &Arc<Model>,
+        fr: &Frames,
+        qi: &[f64],
+        label: &str,
+    ) -> Result<Planned, ArmFault> {
+        let s = &cmd.settings;
+        let index = self.recs.len();
+        match cmd.kind {
+            MoveKind::Joint => {
+                let qf = match &cmd.dest {
+                    Destination::To(Target::Joints(q)) => {
+                        self.check_joints(q, label)?;
+                        q.clone()
+                    }
+                    Destination::Near {
+                        target: Target::Joints(q),
+                        distance,
+                    } => {
+                        self.check_joints(q, label)?;
+                        let p =
+                            soave_robot::tool_pose(kin, q).map_err(|e| robot_fault(label, &e))?;
+                        let w = frames::near(&p, *distance).map_err(|e| motion_fault(label, &e))?;
+                        Self::ik(kin, &w, None, q, label)?
+                    }
+                    d => {
+                        let (w, c, _) = self.dest_pose(d, kin, fr, qi, label)?;
+                        Self::ik(kin, &w, c.as_ref(), qi, label)?
+                    }
+                };
+                self.check_joints(&qf, label)?;
+                self.joint_segment(qi, &qf, s, label)
+            }
+            MoveKind::Linear | MoveKind::Circular => {
+                let o = cartesian_options(s, self.period, self.cart_acc);
+                let mv = match (&cmd.dest, cmd.kind) {
+                    (Destination::Circular { via, to }, MoveKind::Circular) => {
+                        let (vp, _, _) = self.target_pose(via, kin, fr, label)?;
+                        let (tp, c, _) = self.target_pose(to, kin, fr, label)?;
+                        let o = CartesianOptions {
+                            configuration: c,
+                            ..o
+                        };
+                        let v = vp.translation.vector;
+                        CartesianMove::circular(kin, index, qi, &v, &tp, &o)
+                    }
+                    (_, MoveKind::Circular) => {
+                        return Err(ArmFault::new(
+                            CODE_SETTING,
+                            format!("{label}: a CIRCULAR move needs a VIA point"),
+                        ))
+                    }
+                    (d, _) => {
+                        let (tp, c, _) = self.dest_pose(d, kin, fr, qi, label)?;
+                        let o = CartesianOptions {
+                            configuration: c,
+                            ..o
+                        };
+                        CartesianMove::linear(kin, index, qi, &tp, &o)
+                    }
+                };
+                let mv = mv.map_err(|e| motion_fault(label, &e))?;
+                let mut st = JointState::zeros(self.model.dof());
+                mv.eval(mv.duration(), &mut self.ws, &mut st)
+                    .map_err(|e| motion_fault(label, &e))?;
+                Ok((Arc::new(mv), None, st.q))
+            }
+        }
+    }
+
+    /// A joint move from `qi` to `qf` under the overrides, planned exactly as
+    /// [`Program::joint_to`] plans it (the program plans it again, the same, in the final
+    /// plan); below 1 % the program cannot take the override, and the move is planned here
+    /// under the scaled limits and pushed as a segment.
+    fn joint_segment(
+        &self,
+        qi: &[f64],
+        qf: &[f64],
+        s: &MoveSettings,
+        label: &str,
+    ) -> Result<Planned, ArmFault> {
+        let (mut v, mut a) = self
+            .model
+            .kinematic_limits()
+            .map_err(|e| robot_fault(label, &e))?;
+        let d: Vec<f64> = a.iter().map(|x| x * s.dec_override / 100.0).collect();
+        v.iter_mut().for_each(|x| *x *= s.speed_override / 100.0);
+        a.iter_mut().for_each(|x| *x *= s.acc_override / 100.0);
+        let mv = JointMove::plan(
+            qi,
+            qf,
+            JointLimitsView {
+                velocity: &v,
+                acceleration: &a,
+                deceleration: &d,
+            },
+            ProfileKind::Trapezoid,
+        )
+        .map_err(|e| motion_fault(label, &e))?;
+        let in_program = [s.speed_override, s.acc_override, s.dec_override]
+            .iter()
+            .all(|x| (1.0..=100.0).contains(x));
+        let opts = in_program.then_some(MoveOptions {
+            speed: s.speed_override,
+            acceleration: s.acc_override,
+            deceleration: s.dec_override,
+            law: ProfileKind::Trapezoid,
+            end: End::Fine,
+        });
+        Ok((Arc::new(mv), opts, qf.to_vec()))
+    }
+
+    /// Peak TCP speed [m/s] and peak joint speeds of a move, from samples.
+    fn peaks(&mut self, rec: &Rec) -> Result<(f64, Vec<f64>), ArmFault> {
+        let seg = &rec.seg;
+        let d = seg.duration();
+        let n = self.model.dof();
+        let mut times: Vec<f64> = (0..=SETTLE_SAMPLES)
+            .map(|k| d * k as f64 / SETTLE_SAMPLES as f64)
+            .collect();
+        times.extend(seg.breaks());
+        let mut data = rec.kin.data();
+        let mut tcp: f64 = 0.0;
+        let mut joint = vec![0.0; n];
+        for t in times {
+            seg.eval(t, &mut self.ws, &mut self.state)
+                .map_err(|e| motion_fault(&rec.label, &e))?;
+            let j = soave_robot::jacobian(&rec.kin, &mut data, &self.state.q)
+                .map_err(|e| robot_fault(&rec.label, &e))?;
+            let mut v = Vector3::zeros();
+            for (i, qd) in self.state.qd.iter().enumerate() {
+                v += Vector3::new(j[(0, i)], j[(1, i)], j[(2, i)]) * *qd;
+                joint[i] = f64::max(joint[i], qd.abs());
+            }
+            tcp = tcp.max(v.norm());
+        }
+        Ok((tcp, joint))
+    }
+
+    /// The settling time of a move that stops (spec §10 rule 9), R6 past `$TOL_TOUT`.
+    fn settle_time(&mut self, rec: &Rec) -> Result<f64, ArmFault> {
+        let s = rec.settle_spec;
+        let tau = self.tau;
+        let time = |e0: f64, tol: f64| -> f64 {
+            if e0 <= tol || tau == 0.0 {
+                0.0
+            } else if tol <= 0.0 {
+                f64::INFINITY
+            } else {
+                tau * (e0 / tol).ln()
+            }
+        };
+        let (t, what, tol) = match s.term {
+            TermType::NoSettle => return Ok(0.0),
+            TermType::Fine | TermType::Coarse => {
+                let (v, _) = self.peaks(rec)?;
+                let (name, tol) = if s.term == TermType::Fine {
+                    ("$TOL_FINE", s.tol_fine)
+                } else {
+                    ("$TOL_COARSE", s.tol_coarse)
+                };
+                (time(tau * v, tol), name, format!("{tol} m"))
+            }
+            TermType::JntFine | TermType::JntCoarse => {
+                let (_, v) = self.peaks(rec)?;
+                let (name, tol) = if s.term == TermType::JntFine {
+                    ("$TOL_JNT_FINE", s.tol_jnt_fine)
+                } else {
+                    ("$TOL_JNT_COARSE", s.tol_jnt_coarse)
+                };
+                let t = v.iter().map(|&x| time(tau * x, tol)).fold(0.0, f64::max);
+                (t, name, format!("{tol} rad"))
+            }
+        };
+        if t > s.tol_tout {
+            return Err(ArmFault::new(
+                CODE_SETTLE,
+                format!(
+                    "the move to {} does not settle within {what} = {tol} in $TOL_TOUT = {} s (it would take {t:.6} s)",
+                    rec.label, s.tol_tout
+                ),
+            ));
+        }
+        Ok(t)
+    }
+
+    /// The fly-start point of a move that may blend [s]: its end less `$FLY_PER` % of its
+    /// deceleration (FLY_NORM) or less its whole deceleration (a distance zone).
+    fn fly_start(rec: &Rec) -> f64 {
+        let decel = rec.seg.ramps().1;
+        match rec.end {
+            End::Fine => rec.finish,
+            End::Fly { percent } => rec.finish - percent / 100.0 * decel,
+            End::FlyDistance { .. } => rec.finish - decel,
+        }
+    }
+
+    /// A program of moves `recs[first..]` then `extra`, from where `first` starts.
+    fn chain_program(&self, first: usize, extra: Option<&Rec>) -> soave_motion::Result<Program> {
+        let q0 = if first == 0 {
+            self.q0.clone()
+        } else {
+            self.recs[first - 1].qf.clone()
+        };
+        let mut p = Program::with_shared_model(Arc::clone(&self.model), &q0)?;
+        let recs: Vec<&Rec> = self.recs[first..].iter().chain(extra).collect();
+        // The timing of joint moves that blend by a share of their deceleration is exact and
+        // does not depend on the control period, which only sets the torque certificate's grid
+        // here: planned with a long period, that grid is the breaks alone. Cartesian moves and
+        // distance zones are checked on the period's grid, so they keep it.
+        let analytic = recs
+            .iter()
+            .all(|r| r.joint.is_some() && !matches!(r.end, End::FlyDistance { .. }));
+        p.set_period(if analytic { TIMING_PERIOD } else { self.period })?;
+        let last = recs.len() - 1;
+        for (k, r) in recs.iter().enumerate() {
+            let end = if k < last { r.end } else { End::Fine };
+            Self::add(&mut p, r, end)?;
+        }
+        Ok(p)
+    }
+
+    fn add(p: &mut Program, r: &Rec, end: End) -> soave_motion::Result<usize> {
+        // the move's frames: its TCP is the one the final motion reports while it runs
+        p.set_frames(&r.frames)?;
+        match r.joint {
+            Some(o) => p.joint_to(&r.qf, &MoveOptions { end, ..o }),
+            None => p.push(Box::new(Shared(Arc::clone(&r.seg))), end),
+        }
+    }
+
+    /// When a move queued at `now` finds room in a queue of `depth` waiting moves.
+    fn room_at(&self, now: f64, depth: usize) -> f64 {
+        let waiting: Vec<f64> = self
+            .recs
+            .iter()
+            .rev()
+            .take_while(|r| r.start > now + TIME_EPS)
+            .map(|r| r.start)
+            .collect();
+        // `waiting` runs from the latest start back; room comes when all but depth - 1 started
+        if waiting.len() >= depth {
+            waiting[depth - 1]
+        } else {
+            now
+        }
+    }
+
+    /// Decides that the last move stops: its settling time (R6).
+    fn stop_last(&mut self) -> Result<(), ArmFault> {
+        let Some(last) = self.recs.last() else {
+            return Ok(());
+        };
+        if last.decided {
+            return Ok(());
+        }
+        let rec = last.clone();
+        let t = self.settle_time(&rec)?;
+        let r = self.recs.last_mut().expect("checked above");
+        r.decided = true;
+        r.blends = false;
+        r.settle = t;
+        Ok(())
+    }
+
+    /// When the arm has stopped and settled after the last move [s] (0 before any move).
+    fn free_at(&self) -> f64 {
+        self.recs.last().map_or(0.0, |r| r.finish + r.settle)
+    }
+}
+
+impl Arm for SimArm {
+    fn name(&self) -> &str {
+        self.model.name()
+    }
+
+    fn axes(&self) -> usize {
+        self.model.dof()
+    }
+
+    fn prismatic(&self) -> Vec<bool> {
+        self.model
+            .joints()
+            .iter()
+            .map(|j| j.kind == JointKind::Prismatic)
+            .collect()
+    }
+
+    fn queue(&mut self, now: f64, cmd: &MoveCommand) -> Result<Queued, ArmFault> {
+        if !(now.is_finite() && now >= 0.0) {
+            return Err(fault_setting("time", now, "must be finite and >= 0 [s]"));
+        }
+        let s = &cmd.settings;
+        let end = check_settings(s, cmd.fly, cmd.kind)?;
+        let label = Self::label(cmd);
+        let kin = self.kin(&s.base, &s.tool);
+        let fr = Frames {
+            base: s.base,
+            tool: s.tool,
+            uframe: s.uframe,
+        };
+        let qi = self.current().to_vec();
+        let (seg, joint, qf) = self.plan_segment(cmd, &kin, &fr, &qi, &label)?;
+        let mut rec = Rec {
+            label,
+            seg,
+            joint,
+            end,
+            qf,
+            frames: fr,
+            kin,
+            settle_spec: Settle {
+                term: s.term_type,
+                tol_fine: s.tol_fine,
+                tol_coarse: s.tol_coarse,
+                tol_jnt_fine: s.tol_jnt_fine,
+                tol_jnt_coarse: s.tol_jnt_coarse,
+                tol_tout: s.tol_tout,
+            },
+            start: 0.0,
+            finish: 0.0,
+            decided: !end.blends(),
+            blends: false,
+            settle: 0.0,
+        };
+        let queued = self.room_at(now, s.queue_depth);
+        let index = self.recs.len();
+        // Rule 3: blend into this move when the previous one flies and this one is queued by
+        // its fly start, and the blend the planner makes starts no earlier than the queueing.
+        let mut blended: Option<Motion> = None;
+        if let Some(prev) = self.recs.last() {
+            if !prev.decided && queued <= Self::fly_start(prev) + TIME_EPS {
+                let chain = self.chains.last().expect("a move belongs to a chain");
+                let motion = self
+                    .chain_program(chain.first, Some(&rec))
+                    .and_then(|p| p.plan())
+                    .map_err(|e| motion_fault(&rec.label, &e))?;
+                // Accepted when the blend starts no earlier than the queueing and no move
+                // that had started by then starts at another time (a blend that derates the
+                // ramps of a short move can move its start: the past cannot change).
+                let t0 = chain.t0;
+                let timing = motion.moves();
+                let start = t0 + timing[index - chain.first].start;
+                let past_kept = (chain.first..index).all(|k| {
+                    let old = self.recs[k].start;
+                    old > queued + TIME_EPS
+                        || (t0 + timing[k - chain.first].start - old).abs() <= TIME_EPS
+                });
+                if start >= queued - TIME_EPS && past_kept {
+                    blended = Some(motion);
+                }
+            }
+        }
+        if let Some(motion) = blended {
+            let chain = self.chains.last_mut().expect("checked above");
+            let t0 = chain.t0;
+            let first = chain.first;
+            let timing = motion.moves();
+            let p = self.recs.last_mut().expect("checked above");
+            p.decided = true;
+            p.blends = true;
+            for (k, m) in timing.iter().enumerate() {
+                let r = if first + k < index {
+                    &mut self.recs[first + k]
+                } else {
+                    &mut rec
+                };
+                r.start = t0 + m.start;
+                r.finish = t0 + m.end;
+            }
+            let chain = self.chains.last_mut().expect("checked above");
+            chain.last = index;
+            chain.motion = Some(motion);
+        } else {
+            self.stop_last()?;
+            let prev_finish = self.recs.last().map_or(0.0, |r| r.finish);
+            let start = queued.max(self.free_at());
+            if start > prev_finish {
+                self.steps.push(Step::Dwell(start - prev_finish));
+            }
+            rec.start = start;
+            rec.finish = start + rec.seg.duration();
+            self.chains.push(Chain {
+                t0: start,
+                first: index,
+                last: index,
+                motion: None,
+            });
+        }
+        if rec.decided {
+            rec.settle = self.settle_time(&rec)?;
+        }
+        let resume_at = if cmd.advance {
+            queued
+        } else if end.blends() {
+            Self::fly_start(&rec).max(queued)
+        } else {
+            rec.finish + rec.settle
+        };
+        let q = Queued {
+            index,
+            resume_at,
+            start: rec.start,
+            end: rec.finish,
+        };
+        self.steps.push(Step::Move(index));
+        self.recs.push(rec);
+        Ok(q)
+    }
+
+    fn joints_at(&mut self, t: f64) -> Result<Vec<f64>, ArmFault> {
+        if t.is_nan() {
+            return Err(fault_setting("time", t, "must be a number [s]"));
+        }
+        let k = self.chains.partition_point(|c| c.t0 <= t);
+        if k == 0 {
+            return Ok(self.q0.clone());
+        }
+        let c = &self.chains[k - 1];
+        let last = &self.recs[c.last];
+        if t >= last.finish {
+            return Ok(last.qf.clone());
+        }
+        let r = match &c.motion {
+            Some(m) => m.eval(t - c.t0, &mut self.ws, &mut self.state),
+            None => {
+                let r = &self.recs[c.first];
+                r.seg.eval(t - r.start, &mut self.ws, &mut self.state)
+            }
+        };
+        r.map_err(|e| motion_fault(&last.label, &e))?;
+        Ok(self.state.q.clone())
+    }
+
+    fn pose_of(
+        &self,
+        q: &[f64],
+        base: &Transform,
+        tool: &Transform,
+        uframe: &Transform,
+    ) -> Result<(Transform, String), ArmFault> {
+        let n = self.model.dof();
+        if q.len() != n || q.iter().any(|v| !v.is_finite()) {
+            return Err(fault_setting(
+                "joint position",
+                format!("{q:?}"),
+                &format!("must be {n} finite values"),
+            ));
+        }
+        for (name, t) in [("$BASE", base), ("$TOOL", tool), ("$UFRAME", uframe)] {
+            check_frame(name, t)?;
+        }
+        let mut m = (*self.model).clone();
+        m.set_base(*base);
+        m.set_tool(*tool);
+        let world = soave_robot::tool_pose(&m, q).map_err(|e| robot_fault("joints", &e))?;
+        let config = if m.analytic_ik().is_some() {
+            soave_robot::configuration_of(&m, q)
+                .map_err(|e| robot_fault("joints", &e))?
+                .to_string()
+        } else {
+            String::new()
+        };
+        Ok((uframe.inverse() * world, config))
+    }
+
+    fn joints_of(
+        &self,
+        pose: &Transform,
+        config: &str,
+        near: &[f64],
+        base: &Transform,
+        tool: &Transform,
+        uframe: &Transform,
+    ) -> Result<Vec<f64>, ArmFault> {
+        let label = format!("the position {} in $UFRAME", fmt_pose(pose));
+        for (name, t) in [("$BASE", base), ("$TOOL", tool), ("$UFRAME", uframe)] {
+            check_frame(name, t)?;
+        }
+        check_frame(&label, pose)?;
+        let n = self.model.dof();
+        if near.len() != n || near.iter().any(|v| !v.is_finite()) {
+            return Err(fault_setting(
+                "reference joints",
+                format!("{near:?}"),
+                &format!("must be {n} finite values"),
+            ));
+        }
+        let c = parse_config(config, &label)?;
+        let mut m = (*self.model).clone();
+        m.set_base(*base);
+        m.set_tool(*tool);
+        Self::ik(&m, &(uframe * pose), c.as_ref(), near, &label)
+    }
+
+    fn idle_at(&mut self, now: f64) -> Result<f64, ArmFault> {
+        if now.is_nan() {
+            return Err(fault_setting("time", now, "must be a number [s]"));
+        }
+        self.stop_last()?;
+        Ok(now.max(self.free_at()))
+    }
+
+    fn finish(&mut self) -> Result<ArmRecord, ArmFault> {
+        self.stop_last()?;
+        if self.recs.is_empty() {
+            return Ok(ArmRecord {
+                motion: None,
+                moves: Vec::new(),
+            });
+        }
+        let label = |i: usize| self.recs[i].label.clone();
+        let mut p = Program::with_shared_model(Arc::clone(&self.model), &self.q0)
+            .map_err(|e| motion_fault("the program", &e))?;
+        p.set_period(self.period)
+            .map_err(|e| motion_fault("the program", &e))?;
+        let mut step_of = vec![0; self.recs.len()];
+        for step in &self.steps {
+            match *step {
+                Step::Dwell(d) => {
+                    p.dwell(d).map_err(|e| motion_fault("a pause", &e))?;
+                }
+                Step::Move(i) => {
+                    let r = &self.recs[i];
+                    let end = if r.blends { r.end } else { End::Fine };
+                    step_of[i] =
+                        Self::add(&mut p, r, end).map_err(|e| motion_fault(&label(i), &e))?;
+                }
+            }
+        }
+        let last = self.recs.last().expect("checked above");
+        if last.settle > 0.0 {
+            p.dwell(last.settle)
+                .map_err(|e| motion_fault("the settling", &e))?;
+        }
+        let motion = p.plan().map_err(|e| match &e {
+            soave_motion::Error::Move { index, .. } => {
+                let i = step_of.iter().position(|s| s == index);
+                motion_fault(&i.map_or("a pause".into(), label), &e)
+            }
+            _ => motion_fault("the program", &e),
+        })?;
+        let timing = motion.moves();
+        let moves = step_of
+            .iter()
+            .map(|&s| MoveSpan {
+                start: timing[s].start,
+                end: timing[s].end,
+            })
+            .collect();
+        Ok(ArmRecord {
+            motion: Some(motion),
+            moves,
+        })
+    }
+}
