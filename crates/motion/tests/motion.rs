@@ -742,7 +742,7 @@ fn the_torque_bound_holds_between_samples_for_random_double_s_and_trapezoid_prog
             let tau = soave_robot::torques_along(&m, &s.q, &s.qd, &s.qdd, soave_robot::Terms::ALL)
                 .unwrap();
             let c = motion.certificate();
-            let mut most = vec![0.0f64; 6];
+            let mut most = [0.0f64; 6];
             for (k, t) in tau.iter().enumerate() {
                 assert!(
                     t.abs() <= c.peak_torque[k % 6],
