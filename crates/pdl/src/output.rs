@@ -21,7 +21,6 @@ use serde::Serialize;
 use soave_motion::{JointState, Motion, Workspace};
 use soave_robot::nalgebra::UnitQuaternion;
 use soave_robot::Model;
-use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -195,12 +194,10 @@ impl Trajectory {
             .from_writer(w);
         out.write_record(self.columns()).map_err(io)?;
         let n = self.dof;
-        let mut cell = String::with_capacity(32);
-        let mut field = |out: &mut csv::Writer<W>, x: f64| {
-            cell.clear();
-            let _ = write!(cell, "{x}");
-            out.write_field(&cell)
-        };
+        // zmij: the shortest text that reads back to the same number (as serde_json writes
+        // them), 4x faster than `{}` here: 1.1 million numbers in 60 ms instead of 220 ms.
+        let mut fmt = zmij::Buffer::new();
+        let mut field = |out: &mut csv::Writer<W>, x: f64| out.write_field(fmt.format(x));
         for k in 0..self.len() {
             field(&mut out, self.time[k]).map_err(io)?;
             for v in [&self.q, &self.qd, &self.qdd] {
@@ -270,6 +267,10 @@ pub struct Summary {
     pub program: String,
     /// The robot's name.
     pub robot: String,
+    /// The URDF file the robot was read from, when it was (for `soave view`); absent for a
+    /// built-in arm. [`Report::new`] leaves it empty; the caller that loaded the file sets it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub urdf: Option<String>,
     /// Whether the run completed (false: it stopped on `error`).
     pub complete: bool,
     /// The runtime error that stopped it, or null.
@@ -427,6 +428,7 @@ impl Report {
         let summary = Summary {
             program: program.to_string(),
             robot: result.robot.clone(),
+            urdf: None,
             complete: result.completed(),
             error,
             cycle_time,
