@@ -257,7 +257,7 @@ fn plan(args: &InterpArgs, pts: &Points) -> Result<Outcome> {
             (Some(d), None) => BlendSpec::Durations(per_point("--durations", d, n)?),
             (None, Some(a)) => BlendSpec::Accelerations(per_point("--accelerations", a, n)?),
             (None, None) => match lim {
-                Some(l) => BlendSpec::Accelerations(vec![l.amax; n]),
+                Some(l) => BlendSpec::Accelerations(vec![l.amax(); n]),
                 None => bail!("blends need --durations or --accelerations (or --vmax/--amax)"),
             },
             _ => bail!("give one of --durations and --accelerations"),

@@ -330,12 +330,12 @@ fn parabolic_blends(
         (Some(d), None) => BlendSpec::Durations(per(d, "durations", n, "point")?),
         (None, Some(a)) => BlendSpec::Accelerations(per(a, "accelerations", n, "point")?),
         (None, None) if t.is_none() => match &limits {
-            Some(l) => {
-                BlendSpec::Accelerations(vec![
-                    l.iter().map(|x| x.amax).fold(f64::INFINITY, f64::min);
-                    n
-                ])
-            }
+            Some(l) => BlendSpec::Accelerations(vec![
+                l.iter()
+                    .map(|x| x.amax())
+                    .fold(f64::INFINITY, f64::min);
+                n
+            ]),
             None => {
                 return Err(InvalidInputError::new_err(
                     "invalid t: None needs vmax and amax to derive the times",

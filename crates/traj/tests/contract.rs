@@ -135,10 +135,7 @@ fn r13_overlapped_trapezoids_whose_total_time_overflows_are_an_error() {
     // the total time infinite, every break merged into one, and a plan without pieces.
     use soave_traj::interp::{overlapped_trapezoids, Limits, Overlap};
     let q = [0.0, f64::MAX, 0.0];
-    let limits = Limits {
-        vmax: 2.445666915808758,
-        amax: 0.01,
-    };
+    let limits = Limits::new(2.445666915808758, 0.01).unwrap();
     for overlap in [Overlap::FromLimits, Overlap::Given(vec![])] {
         let e = overlapped_trapezoids(&q, limits, &overlap).unwrap_err();
         let m = message(&e);

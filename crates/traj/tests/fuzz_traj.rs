@@ -241,8 +241,17 @@ proptest! {
     fn interpolation_from_limits(q in prop::collection::vec(wild(), 0..6), vmax in limit(),
                                  amax in limit(), o in prop::collection::vec(wild(), 0..6),
                                  at in wild()) {
-        // Limits built by hand skip Limits::new: the planners must check them too.
-        let limits = [Limits { vmax, amax }];
+        // Limits exist only through Limits::new, which refuses what the planners could not use
+        // and names it (vmax or amax, with the value).
+        let limits = match Limits::new(vmax, amax) {
+            Ok(l) => [l],
+            Err(e) => {
+                err_names_a_parameter(&e)?;
+                let named = if vmax.is_finite() && vmax > 0.0 { "amax" } else { "vmax" };
+                prop_assert!(e.to_string().contains(named), "{e}");
+                return Ok(());
+            }
+        };
         for method in [
             Method::Polynomial,
             Method::Hermite(None),

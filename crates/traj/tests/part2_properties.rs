@@ -218,16 +218,16 @@ fn overlapped_trapezoids_hold_the_limits() {
             soave_testkit::check_tight(&p.clone().into())
                 .unwrap_or_else(|e| panic!("joint {j}: {e}"));
             assert!(
-                pk.velocity <= limits[j].vmax * (1.0 + LIMIT_TOLERANCE),
+                pk.velocity <= limits[j].vmax() * (1.0 + LIMIT_TOLERANCE),
                 "{} > {}",
                 pk.velocity,
-                limits[j].vmax
+                limits[j].vmax()
             );
             assert!(
-                pk.acceleration <= limits[j].amax * (1.0 + LIMIT_TOLERANCE),
+                pk.acceleration <= limits[j].amax() * (1.0 + LIMIT_TOLERANCE),
                 "{} > {}",
                 pk.acceleration,
-                limits[j].amax
+                limits[j].amax()
             );
             assert_continuous(p, 1, 1e-9);
             let (s, e) = (p.eval(p.start_time()), p.eval(p.end_time()));
@@ -263,8 +263,8 @@ fn derived_times_bring_the_peaks_to_the_limits() {
             // Shapes that change with the time scale: iterated, within the limits, not tight.
             4 => (
                 Method::Spline(vec![SplineEnds::Clamped {
-                    start: 0.3 * lim.vmax,
-                    end: -0.2 * lim.vmax,
+                    start: 0.3 * lim.vmax(),
+                    end: -0.2 * lim.vmax(),
                 }]),
                 false,
             ),
@@ -274,7 +274,7 @@ fn derived_times_bring_the_peaks_to_the_limits() {
                         .map(|k| if k == 0 || k == n - 1 {
                             0.0
                         } else {
-                            0.5 * lim.vmax
+                            0.5 * lim.vmax()
                         })
                         .collect();
                     m
@@ -282,7 +282,7 @@ fn derived_times_bring_the_peaks_to_the_limits() {
                 false,
             ),
             _ => (
-                Method::Blends(BlendSpec::Accelerations(vec![lim.amax; n])),
+                Method::Blends(BlendSpec::Accelerations(vec![lim.amax(); n])),
                 false,
             ),
         };
@@ -295,18 +295,18 @@ fn derived_times_bring_the_peaks_to_the_limits() {
         }
         for (j, p) in r.plan.peaks().iter().enumerate() {
             assert!(
-                p.velocity <= lim.vmax * (1.0 + LIMIT_TOLERANCE),
+                p.velocity <= lim.vmax() * (1.0 + LIMIT_TOLERANCE),
                 "joint {j}: {} > {}",
                 p.velocity,
-                lim.vmax
+                lim.vmax()
             );
             assert!(
-                p.acceleration <= lim.amax * (1.0 + LIMIT_TOLERANCE),
+                p.acceleration <= lim.amax() * (1.0 + LIMIT_TOLERANCE),
                 "joint {j}: {} > {}",
                 p.acceleration,
-                lim.amax
+                lim.amax()
             );
-            ratio = ratio.max((p.velocity / lim.vmax).max(p.acceleration / lim.amax));
+            ratio = ratio.max((p.velocity / lim.vmax()).max(p.acceleration / lim.amax()));
         }
         if exact {
             assert!(

@@ -87,9 +87,6 @@ pub fn parabolic_blends(
     limits: Option<&Limits>,
 ) -> Result<Blends> {
     check_points(t, q, 2, "linear segments with parabolic blends")?;
-    if let Some(l) = limits {
-        l.validate()?;
-    }
     let n = t.len();
     let label = name(spec);
     let values = match spec {
@@ -278,20 +275,20 @@ pub fn parabolic_blends(
     }
     if let Some(lim) = limits {
         for (k, &v) in vel.iter().enumerate() {
-            if v.abs() > lim.vmax * (1.0 + LIMIT_TOLERANCE) {
+            if v.abs() > lim.vmax() * (1.0 + LIMIT_TOLERANCE) {
                 return Err(Error::infeasible(
                     format!("velocity of segment {k}"),
                     v,
-                    format!("|v| must be <= vmax = {}", lim.vmax),
+                    format!("|v| must be <= vmax = {}", lim.vmax()),
                 ));
             }
         }
         for (k, &a) in acc.iter().enumerate() {
-            if a.abs() > lim.amax * (1.0 + LIMIT_TOLERANCE) {
+            if a.abs() > lim.amax() * (1.0 + LIMIT_TOLERANCE) {
                 return Err(Error::infeasible(
                     format!("acceleration of blend {k}"),
                     a,
-                    format!("|a| must be <= amax = {}", lim.amax),
+                    format!("|a| must be <= amax = {}", lim.amax()),
                 ));
             }
         }

@@ -57,10 +57,10 @@ pub struct OverlappedTrapezoids {
 
 fn min_time(h: f64, lim: &Limits) -> f64 {
     let h = h.abs();
-    if h >= lim.vmax * lim.vmax / lim.amax {
-        h / lim.vmax + lim.vmax / lim.amax
+    if h >= lim.vmax() * lim.vmax() / lim.amax() {
+        h / lim.vmax() + lim.vmax() / lim.amax()
     } else {
-        2.0 * (h / lim.amax).sqrt()
+        2.0 * (h / lim.amax()).sqrt()
     }
 }
 
@@ -160,9 +160,9 @@ pub fn overlapped_trapezoids_multi(
             let (mut lo, mut hi) = (0.0f64, 0.5 * tt);
             for j in 0..joints.len() {
                 let (hj, l) = (h(j).abs(), lim(j));
-                let disc = (tt * tt - 4.0 * hj / l.amax).max(0.0);
+                let disc = (tt * tt - 4.0 * hj / l.amax()).max(0.0);
                 lo = lo.max(0.5 * (tt - disc.sqrt()));
-                hi = hi.min(tt - hj / l.vmax);
+                hi = hi.min(tt - hj / l.vmax());
             }
             if lo <= hi + EVENT_TOLERANCE * tt {
                 break lo.min(hi).max(0.0);
@@ -274,23 +274,25 @@ pub fn overlapped_trapezoids_multi(
         let plan = from_accelerations(breaks.clone(), q[0], 0.0, &acc)?;
         let pk = plan.peaks();
         let l = lim(j);
-        if pk.velocity > l.vmax * (1.0 + LIMIT_TOLERANCE) {
+        if pk.velocity > l.vmax() * (1.0 + LIMIT_TOLERANCE) {
             return Err(Error::infeasible(
                 "overlap",
                 pk.velocity,
                 format!(
                     "gives peak |velocity| {} on joint {j}, above vmax = {}",
-                    pk.velocity, l.vmax
+                    pk.velocity,
+                    l.vmax()
                 ),
             ));
         }
-        if pk.acceleration > l.amax * (1.0 + LIMIT_TOLERANCE) {
+        if pk.acceleration > l.amax() * (1.0 + LIMIT_TOLERANCE) {
             return Err(Error::infeasible(
                 "overlap",
                 pk.acceleration,
                 format!(
                     "gives peak |acceleration| {} on joint {j}, above amax = {}",
-                    pk.acceleration, l.amax
+                    pk.acceleration,
+                    l.amax()
                 ),
             ));
         }

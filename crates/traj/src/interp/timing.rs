@@ -31,39 +31,47 @@ const TIGHT: f64 = 1e-9;
 /// Growth of the times after an infeasible build.
 const INFEASIBLE_GROWTH: f64 = 1.5;
 
-/// Velocity and acceleration limits of one joint (magnitudes, in the joint's units).
+/// Velocity and acceleration limits of one joint (magnitudes, in the joint's units), both
+/// finite and > 0: checked once, by [`Limits::new`], the only way to build them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
-    /// max |velocity| \[unit/s\], finite and > 0.
-    pub vmax: f64,
-    /// max |acceleration| \[unit/s²\], finite and > 0.
-    pub amax: f64,
+    vmax: f64,
+    amax: f64,
 }
 
 impl Limits {
-    /// Checked limits.
+    /// Checked limits: `vmax` \[unit/s\] and `amax` \[unit/s²\].
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a value that is not finite and positive.
+    /// [`Error::InvalidParameter`] naming `vmax` or `amax` with its value when it is not finite
+    /// and > 0.
+    ///
+    /// # Examples
+    /// ```
+    /// use soave_traj::interp::Limits;
+    /// let l = Limits::new(1.5, 4.0)?;
+    /// assert_eq!((l.vmax(), l.amax()), (1.5, 4.0));
+    /// assert!(Limits::new(1.5, 0.0).unwrap_err().to_string().contains("amax = 0"));
+    /// # Ok::<(), soave_traj::Error>(())
+    /// ```
     pub fn new(vmax: f64, amax: f64) -> Result<Self> {
-        let l = Limits { vmax, amax };
-        l.validate()?;
-        Ok(l)
+        error::positive("vmax", vmax)?;
+        error::positive("amax", amax)?;
+        Ok(Limits { vmax, amax })
     }
 
-    /// Checks both limits (finite and > 0): the fields are public, so every planner that
-    /// takes limits checks them again, whoever built them.
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] naming `vmax` or `amax`.
-    pub fn validate(&self) -> Result<()> {
-        error::positive("vmax", self.vmax)?;
-        error::positive("amax", self.amax)?;
-        Ok(())
+    /// max |velocity| \[unit/s\], finite and > 0.
+    pub fn vmax(&self) -> f64 {
+        self.vmax
+    }
+
+    /// max |acceleration| \[unit/s²\], finite and > 0.
+    pub fn amax(&self) -> f64 {
+        self.amax
     }
 }
 
-/// Checks one set of limits for all joints or one per joint; the error names the joint.
+/// Checks that there is one set of limits for all joints or one per joint.
 pub(crate) fn check_limits(limits: &[Limits], joints: usize) -> Result<()> {
     if limits.len() != 1 && limits.len() != joints {
         return Err(Error::input(
@@ -73,10 +81,6 @@ pub(crate) fn check_limits(limits: &[Limits], joints: usize) -> Result<()> {
                 limits.len()
             ),
         ));
-    }
-    for (j, l) in limits.iter().enumerate() {
-        l.validate()
-            .map_err(|e| if limits.len() == 1 { e } else { e.for_joint(j) })?;
     }
     Ok(())
 }
@@ -117,10 +121,10 @@ pub struct Interpolation {
 
 fn trapezoid_min_time(h: f64, lim: &Limits) -> f64 {
     let h = h.abs();
-    if h >= lim.vmax * lim.vmax / lim.amax {
-        h / lim.vmax + lim.vmax / lim.amax
+    if h >= lim.vmax() * lim.vmax() / lim.amax() {
+        h / lim.vmax() + lim.vmax() / lim.amax()
     } else {
-        2.0 * (h / lim.amax).sqrt()
+        2.0 * (h / lim.amax()).sqrt()
     }
 }
 
@@ -132,16 +136,6 @@ fn trapezoid_min_time(h: f64, lim: &Limits) -> f64 {
 pub fn segment_times(joints: &[&[f64]], limits: &[Limits]) -> Result<Vec<f64>> {
     check_joints(joints)?;
     check_limits(limits, joints.len())?;
-    if limits.len() != 1 && limits.len() != joints.len() {
-        return Err(Error::input(
-            "limits",
-            format!(
-                "has {} entries; give 1 or one per joint ({})",
-                limits.len(),
-                joints.len()
-            ),
-        ));
-    }
     let n = joints[0].len();
     let lim = |j: usize| {
         if limits.len() == 1 {
@@ -253,7 +247,7 @@ where
                     .enumerate()
                     .map(|(j, p)| {
                         let pk = p.peaks();
-                        (pk.velocity / lim(j).vmax).max((pk.acceleration / lim(j).amax).sqrt())
+                        (pk.velocity / lim(j).vmax()).max((pk.acceleration / lim(j).amax()).sqrt())
                     })
                     .fold(0.0, f64::max);
                 if ratio <= 1.0 + 0.5 * LIMIT_TOLERANCE {
@@ -306,7 +300,7 @@ where
     }
     Err(Error::infeasible(
         "vmax",
-        limits[0].vmax,
+        limits[0].vmax(),
         match last_err {
             Some(e) => format!("no time scaling respects the limits (last attempt: {e})"),
             None => "no time scaling respects the limits (a given velocity or acceleration may exceed them)".to_string(),
@@ -363,11 +357,14 @@ pub fn interpolate(method: &Method, timing: &Timing, joints: &[&[f64]]) -> Resul
                         },
                     )
                 }) {
-                    if let Some(k) = a.iter().position(|&x| x > l.amax * (1.0 + LIMIT_TOLERANCE)) {
+                    if let Some(k) = a
+                        .iter()
+                        .position(|&x| x > l.amax() * (1.0 + LIMIT_TOLERANCE))
+                    {
                         return Err(Error::infeasible(
                             format!("blend_acceleration[{k}]"),
                             a[k],
-                            format!("must be <= amax = {} of joint {j}", l.amax),
+                            format!("must be <= amax = {} of joint {j}", l.amax()),
                         ));
                     }
                 }
