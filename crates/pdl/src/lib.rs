@@ -19,6 +19,8 @@ pub mod arm;
 pub mod ast;
 pub mod check;
 pub mod diag;
+mod interp;
+pub mod io;
 pub mod lexer;
 pub mod lsv;
 pub mod output;
@@ -30,6 +32,8 @@ pub mod types;
 
 pub use check::Options;
 pub use diag::{Diagnostic, Severity, Span};
+pub use interp::run;
+pub use run::{RunOptions, RunResult};
 
 /// The result of [`check`]: the checked tree (when the `PROGRAM` line could be read) and every
 /// diagnostic, errors first, then warnings, each group in source order.

@@ -6,7 +6,53 @@
 //! (1-based) and the fields of its kind.
 
 use crate::diag::Diagnostic;
+use crate::io::Scenario;
+use crate::lsv::Binding;
 use serde::Serialize;
+
+/// How [`crate::run`] runs a program. `RunOptions::default()` runs once, without inputs or
+/// taught values, with the limits below.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// How many times the `CYCLE` part of a `BEGIN CYCLE` program runs (default 1).
+    pub cycles: u32,
+    /// The simulated inputs.
+    pub io: Scenario,
+    /// The taught values (from the variable file, [`crate::lsv::bind`]).
+    pub vars: Vec<Binding>,
+    /// The variable file's name, for messages (R1: "no value in pezzo.lsv"); empty: the
+    /// program's name with `.lsv`.
+    pub var_file: String,
+    /// Statements executed at most (a loop that never ends is runtime error R8).
+    pub max_steps: u64,
+    /// Simulated seconds at most (a WAIT FOR or DELAY past it is runtime error R8).
+    pub max_time: f64,
+    /// Routine calls nested at most (deeper is R7, stack overflow).
+    pub max_depth: usize,
+    /// The seed of RANDOM.
+    pub seed: u64,
+    /// How long a hand takes to open or close [s]; the statement waits for it.
+    pub hand_time: f64,
+    /// `hand_outputs[n - 1]`: the `$DOUT` that hand n drives (ON when closed), or none.
+    pub hand_outputs: Vec<u32>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            cycles: 1,
+            io: Scenario::default(),
+            vars: Vec::new(),
+            var_file: String::new(),
+            max_steps: 50_000_000,
+            max_time: 86_400.0,
+            max_depth: 200,
+            seed: 1,
+            hand_time: 0.2,
+            hand_outputs: Vec::new(),
+        }
+    }
+}
 
 /// The value of a port: digital ports are booleans, analog ports numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -120,6 +166,20 @@ impl RunResult {
     pub fn completed(&self) -> bool {
         self.error.is_none()
     }
+    /// The runtime error as `soave run` prints it: `file:line:col: runtime error CODE: message`.
+    #[must_use]
+    pub fn error_line(&self, file: &str) -> Option<String> {
+        self.error.as_ref().map(|d| runtime_headline(d, file))
+    }
+}
+
+/// A runtime diagnostic's first line: `file:line:col: runtime error CODE: message`.
+#[must_use]
+pub fn runtime_headline(d: &Diagnostic, file: &str) -> String {
+    format!(
+        "{file}:{}:{}: runtime error {}: {}",
+        d.span.line, d.span.col, d.code, d.message
+    )
 }
 
 #[cfg(test)]
