@@ -317,13 +317,140 @@ fn lp(h: &[Half], wu: f64, wx: f64) -> Option<(f64, f64)> {
     best.map(|b| (b.1, b.2))
 }
 
+/// The polygon as bounds on `u` that are linear in `x` (`u ≤ pc - pb x` for each row with
+/// `a > 0`, `u ≥ qc - qb x` for each with `a < 0`) and plain bounds on `x`; reused buffers.
+#[derive(Default)]
+struct Rows {
+    up: Vec<(f64, f64)>,
+    dn: Vec<(f64, f64)>,
+    lo: f64,
+    hi: f64,
+    empty: bool,
+}
+
+/// `g(x) = min_p (pc - pb x) - max_q (qc - qb x)`, the room left for `u` at `x`, with the slopes
+/// of the active rows (`left`: the one-sided derivative from the left, else from the right)
+/// and a rounding tolerance.
+fn room(r: &Rows, x: f64, left: bool) -> (f64, f64, f64) {
+    let (mut uv, mut ub) = (f64::INFINITY, 0.0);
+    for &(c, b) in &r.up {
+        let v = c - b * x;
+        // Ties: from the left the line that falls fastest leftwards (smallest b) is the min.
+        if v < uv || (v == uv && (b < ub) == left) {
+            uv = v;
+            ub = b;
+        }
+    }
+    let (mut lv, mut lb) = (f64::NEG_INFINITY, 0.0);
+    for &(c, b) in &r.dn {
+        let v = c - b * x;
+        if v > lv || (v == lv && (b > lb) == left) {
+            lv = v;
+            lb = b;
+        }
+    }
+    let tol = LP_TOL * (uv.abs() + lv.abs());
+    (uv - lv, lb - ub, tol)
+}
+
+/// The range of `x` over the polygon, `None` when empty. `g` above is concave and piecewise
+/// linear in `x`, so Newton's method on it from the far end of the plain bounds reaches the
+/// extreme root exactly in finitely many steps (each step lands on a new piece, never beyond
+/// the root: the tangent of a concave function lies above it). `O(m)` per step, a few steps;
+/// [`x_range_pairs`] (all pairs) is the fallback should it not settle.
+#[cfg(test)]
+fn x_range(h: &[Half], r: &mut Rows) -> Option<(f64, f64)> {
+    r.clear();
+    for c in h {
+        r.add(c.a, c.b, c.c);
+    }
+    r.range().unwrap_or_else(|()| x_range_pairs(h))
+}
+
+impl Rows {
+    fn clear(&mut self) {
+        self.up.clear();
+        self.dn.clear();
+        self.lo = f64::NEG_INFINITY;
+        self.hi = f64::INFINITY;
+        self.empty = false;
+    }
+
+    #[inline(always)]
+    fn add(&mut self, a: f64, b: f64, c: f64) {
+        if a > 0.0 {
+            self.up.push((c / a, b / a));
+        } else if a < 0.0 {
+            self.dn.push((c / a, b / a));
+        } else if b > 0.0 {
+            self.hi = self.hi.min(c / b);
+        } else if b < 0.0 {
+            self.lo = self.lo.max(c / b);
+        } else if c < 0.0 {
+            self.empty = true;
+        }
+    }
+
+    /// The range of `x` by Newton's method (see [`x_range`]); `Err` where the pairs must
+    /// decide.
+    fn range(&self) -> std::result::Result<Option<(f64, f64)>, ()> {
+        let (lo, hi) = (self.lo, self.hi);
+        if self.empty {
+            return Ok(None);
+        }
+        // From the closing box (x ≤ BIG) a Newton step would lose every digit: let the pairs
+        // find the top where no finite cap bounds x (no velocity limit).
+        if !(lo.is_finite() && hi < 0.5 * BIG) || self.up.is_empty() || self.dn.is_empty() {
+            return Err(());
+        }
+        let mut top = None;
+        let mut x = hi;
+        for _ in 0..64 {
+            let (g, slope, tol) = room(self, x, true);
+            if g >= -tol {
+                top = Some(x);
+                break;
+            }
+            if slope >= 0.0 {
+                return if x >= lo { Ok(None) } else { Err(()) };
+            }
+            let next = x - g / slope;
+            if next.is_nan() || next >= x || next < lo - LP_TOL * lo.abs().max(hi.abs()) {
+                // No progress (rounding) or past the lower bound: let the exact pairs decide.
+                return Err(());
+            }
+            x = next;
+        }
+        let top = top.ok_or(())?;
+        let mut bottom = None;
+        let mut x = lo;
+        for _ in 0..64 {
+            let (g, slope, tol) = room(self, x, false);
+            if g >= -tol {
+                bottom = Some(x);
+                break;
+            }
+            if slope <= 0.0 {
+                return Err(());
+            }
+            let next = x - g / slope;
+            if next.is_nan() || next <= x || next > top {
+                return Err(());
+            }
+            x = next;
+        }
+        let bottom = bottom.ok_or(())?;
+        Ok(Some((bottom.min(top), top)))
+    }
+}
+
 /// The range of `x` over the polygon (its projection), `None` when empty. Exact and
 /// `O(m_+ m_-)`: `x` is feasible when every constraint with `a > 0` (an upper bound on `u`)
 /// lies above every one with `a < 0` (a lower bound), and each such pair is a half-line in `x`.
-fn x_range(h: &[Half]) -> Option<(f64, f64)> {
+fn x_range_pairs(h: &[Half]) -> Option<(f64, f64)> {
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    // How far `lo` may exceed `hi` by rounding alone.
-    let mut slack = 0.0f64;
+    // How far `lo` may exceed `hi` by rounding alone: the tolerances of the pairs that set them.
+    let (mut hi_slack, mut lo_slack) = (0.0f64, 0.0f64);
     for c in h.iter().filter(|c| c.a == 0.0) {
         if c.b > 0.0 {
             hi = hi.min(c.c / c.b);
@@ -346,15 +473,19 @@ fn x_range(h: &[Half]) -> Option<(f64, f64)> {
                     return None;
                 }
             } else if beta > 0.0 {
-                hi = hi.min(alpha / beta);
-                slack = slack.max(tol / beta);
+                if alpha / beta < hi {
+                    hi = alpha / beta;
+                    hi_slack = tol / beta;
+                }
             } else {
-                lo = lo.max(alpha / beta);
-                slack = slack.max(-tol / beta);
+                if alpha / beta > lo {
+                    lo = alpha / beta;
+                    lo_slack = -tol / beta;
+                }
             }
         }
     }
-    (lo <= hi + slack + LP_TOL * lo.abs()).then_some((lo.min(hi), hi))
+    (lo <= hi + hi_slack + lo_slack + LP_TOL * lo.abs()).then_some((lo.min(hi), hi))
 }
 
 /// The time-optimal parameterization: `s(t)` piecewise quadratic on the grid.
@@ -627,9 +758,25 @@ fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
 type Tangent = [f64];
 
 /// The half-planes of interval `i` in `(u, x_i)`, limits scaled by `sc`, without `K_{i+1}`.
-#[allow(clippy::too_many_lines)]
 fn halves(pre: &Pre, i: usize, lim: &Limits, sc: f64, y0: &Tangent, out: &mut Vec<Half>) {
     out.clear();
+    emit(pre, i, lim, sc, y0, &mut |a, b, c, tag| {
+        out.push(Half { a, b, c, tag });
+    });
+}
+
+/// Hands each half-plane `a u + b x_i ≤ c` of interval `i` (and the limit it comes from) to
+/// `sink`: the passes consume them as they come, without storing them.
+#[allow(clippy::too_many_lines)]
+#[inline(always)]
+fn emit(
+    pre: &Pre,
+    i: usize,
+    lim: &Limits,
+    sc: f64,
+    y0: &Tangent,
+    sink: &mut impl FnMut(f64, f64, f64, Option<Constraint>),
+) {
     let n = pre.n;
     let dl = pre.s[i + 1] - pre.s[i];
     let mut cap = [f64::INFINITY; 2];
@@ -674,12 +821,7 @@ fn halves(pre: &Pre, i: usize, lim: &Limits, sc: f64, y0: &Tangent, out: &mut Ve
     // A row `au u + by y ≤ c` on the end's own `y = x_i + 2 Δ k u`, as a half-plane in (u, x_i).
     let mut push = |k: usize, au: f64, by: f64, c: f64, tag: Constraint| {
         let a = au + 2.0 * dl * k as f64 * by;
-        out.push(Half {
-            a,
-            b: by,
-            c,
-            tag: Some(tag),
-        });
+        sink(a, by, c, Some(tag));
     };
     for j in 0..n {
         let (hi, lo) = (
@@ -746,20 +888,10 @@ fn halves(pre: &Pre, i: usize, lim: &Limits, sc: f64, y0: &Tangent, out: &mut Ve
         }
     }
     if cap[0].is_finite() {
-        out.push(Half {
-            a: 0.0,
-            b: 1.0,
-            c: cap[0],
-            tag: tag[0],
-        });
+        sink(0.0, 1.0, cap[0], tag[0]);
     }
     if cap[1].is_finite() {
-        out.push(Half {
-            a: 2.0 * dl,
-            b: 1.0,
-            c: cap[1],
-            tag: tag[1],
-        });
+        sink(2.0 * dl, 1.0, cap[1], tag[1]);
     }
     // x ≥ 0 and the closing box.
     for (a, b, c) in [
@@ -768,7 +900,7 @@ fn halves(pre: &Pre, i: usize, lim: &Limits, sc: f64, y0: &Tangent, out: &mut Ve
         (1.0, 0.0, BIG),
         (-1.0, 0.0, BIG),
     ] {
-        out.push(Half { a, b, c, tag: None });
+        sink(a, b, c, None);
     }
 }
 
@@ -808,12 +940,28 @@ fn gravity_note(pre: &Pre) -> String {
     }
 }
 
+/// The passes' results, kept between rounds: the controllable sets `[klo_i, khi_i]` and the
+/// solution `x_i`, `u_i` (NaN before the first solve).
 struct Solved {
+    klo: Vec<f64>,
+    khi: Vec<f64>,
     x: Vec<f64>,
     u: Vec<f64>,
 }
 
-/// One backward and one forward pass on the grid.
+impl Solved {
+    fn new(n: usize) -> Self {
+        Self {
+            klo: vec![f64::NAN; n + 1],
+            khi: vec![f64::NAN; n + 1],
+            x: vec![f64::NAN; n + 1],
+            u: vec![f64::NAN; n],
+        }
+    }
+}
+
+/// One backward and one forward pass on the grid, from scratch.
+#[allow(clippy::too_many_arguments)]
 fn solve(
     pre: &Pre,
     lim: &Limits,
@@ -822,32 +970,97 @@ fn solve(
     x_start: f64,
     x_end: f64,
     h: &mut Vec<Half>,
+    rows: &mut Rows,
 ) -> Result<Solved> {
     let n = pre.intervals();
-    let mut klo = vec![0.0; n + 1];
-    let mut khi = vec![0.0; n + 1];
+    let mut st = Solved::new(n);
+    let mut marks = Marks::new(n);
+    resolve(
+        pre, lim, sc, y0, x_start, x_end, h, rows, &mut st, &mut marks, true,
+    )?;
+    Ok(st)
+}
+
+/// What changed in a round: the intervals whose limits were tightened (`tight[i] == round`),
+/// the controllable sets that came out different (`set[i] == round`), and the intervals whose
+/// solution was recomputed.
+struct Marks {
+    round: u32,
+    tight: Vec<u32>,
+    set: Vec<u32>,
+    redone: Vec<usize>,
+}
+
+impl Marks {
+    fn new(n: usize) -> Self {
+        Self {
+            round: 0,
+            tight: vec![0; n],
+            set: vec![0; n + 1],
+            redone: Vec::with_capacity(n),
+        }
+    }
+}
+
+/// The passes again after the intervals marked tight this round had their limits changed (or
+/// all of them); the rest of the previous solution in `st` stands. A controllable set `K_i`
+/// depends only on `K_{i+1}` and interval `i`, so the backward pass recomputes it only where
+/// one of them changed; `x_{i+1}` depends only on `x_i`, `K_{i+1}` and interval `i`, so the
+/// forward pass likewise. The intervals recomputed are listed in `marks.redone`.
+#[allow(clippy::too_many_arguments, clippy::too_many_lines)]
+fn resolve(
+    pre: &Pre,
+    lim: &Limits,
+    sc: &[f64],
+    y0: &Tangent,
+    x_start: f64,
+    x_end: f64,
+    h: &mut Vec<Half>,
+    rows: &mut Rows,
+    st: &mut Solved,
+    marks: &mut Marks,
+    all: bool,
+) -> Result<()> {
+    let n = pre.intervals();
+    let (klo, khi) = (&mut st.klo, &mut st.khi);
+    let r = marks.round;
     klo[n] = x_end;
     khi[n] = x_end;
     for i in (0..n).rev() {
+        if !all && marks.tight[i] != r && marks.set[i + 1] != r {
+            continue;
+        }
         let dl = pre.s[i + 1] - pre.s[i];
-        halves(pre, i, lim, sc[i], y0, h);
-        let m = h.len();
-        h.push(Half {
-            a: 2.0 * dl,
-            b: 1.0,
-            c: khi[i + 1],
-            tag: None,
+        rows.clear();
+        emit(pre, i, lim, sc[i], y0, &mut |a, b, c, _| rows.add(a, b, c));
+        rows.add(2.0 * dl, 1.0, khi[i + 1]);
+        rows.add(-2.0 * dl, -1.0, -klo[i + 1]);
+        let range = rows.range().unwrap_or_else(|()| {
+            halves(pre, i, lim, sc[i], y0, h);
+            h.push(Half {
+                a: 2.0 * dl,
+                b: 1.0,
+                c: khi[i + 1],
+                tag: None,
+            });
+            h.push(Half {
+                a: -2.0 * dl,
+                b: -1.0,
+                c: -klo[i + 1],
+                tag: None,
+            });
+            x_range_pairs(h)
         });
-        h.push(Half {
-            a: -2.0 * dl,
-            b: -1.0,
-            c: -klo[i + 1],
-            tag: None,
-        });
-        let Some((bottom, top)) = x_range(h) else {
+        let Some((bottom, top)) = range else {
+            halves(pre, i, lim, sc[i], y0, h);
+            h.push(Half {
+                a: 2.0 * dl,
+                b: 1.0,
+                c: khi[i + 1],
+                tag: None,
+            });
             // Which limits keep x_{i+1} below what the rest of the path needs: the vertex that
             // reaches the furthest without the K_{i+1} floor.
-            h.truncate(m + 1);
             let (msg, tags) = match lp(h, 2.0 * dl, 1.0) {
                 Some((u, x)) => (
                     format!(
@@ -881,8 +1094,12 @@ fn solve(
                 pre.s[i]
             )));
         }
-        klo[i] = bottom.max(0.0);
-        khi[i] = top.max(klo[i]);
+        let (lo, hi) = (bottom.max(0.0), top.max(bottom.max(0.0)));
+        if all || lo != klo[i] || hi != khi[i] {
+            marks.set[i] = r;
+        }
+        klo[i] = lo;
+        khi[i] = hi;
     }
     if x_start > khi[0] * (1.0 + 1e-9) {
         return Err(Error::invalid(
@@ -904,30 +1121,36 @@ fn solve(
             ),
         ));
     }
-    let mut x = vec![0.0; n + 1];
-    let mut u = vec![0.0; n];
-    x[0] = x_start.clamp(klo[0], khi[0]);
+    let (x, u) = (&mut st.x, &mut st.u);
+    let x0 = x_start.clamp(klo[0], khi[0]);
+    let mut moved = all || x0 != x[0];
+    x[0] = x0;
+    marks.redone.clear();
     for i in 0..n {
+        if !moved && marks.tight[i] != r && marks.set[i + 1] != r {
+            continue;
+        }
+        marks.redone.push(i);
         let dl = pre.s[i + 1] - pre.s[i];
-        halves(pre, i, lim, sc[i], y0, h);
         let xi = x[i];
         let (mut ulo, mut uhi) = (
             (klo[i + 1] - xi) / (2.0 * dl),
             (khi[i + 1] - xi) / (2.0 * dl),
         );
-        for c in h.iter() {
-            if c.a > 0.0 {
-                uhi = uhi.min((c.c - c.b * xi) / c.a);
-            } else if c.a < 0.0 {
-                ulo = ulo.max((c.c - c.b * xi) / c.a);
+        emit(pre, i, lim, sc[i], y0, &mut |a, b, c, _| {
+            if a > 0.0 {
+                uhi = uhi.min((c - b * xi) / a);
+            } else if a < 0.0 {
+                ulo = ulo.max((c - b * xi) / a);
             }
-        }
+        });
         let ui = if uhi >= ulo { uhi } else { ulo };
         let xn = (xi + 2.0 * dl * ui).clamp(klo[i + 1], khi[i + 1]).max(0.0);
+        moved = xn != x[i + 1];
         x[i + 1] = xn;
         u[i] = (xn - xi) / (2.0 * dl);
     }
-    Ok(Solved { x, u })
+    Ok(())
 }
 
 /// Real roots in `(0, l)` of the polynomial `c` (ascending), closed form up to degree 2.
@@ -956,6 +1179,117 @@ fn roots_into(c: &[f64], l: f64, out: &mut Vec<f64>) {
     out.retain(|r| *r > 0.0 && *r < l);
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Newton projection against all pairs, on random polygons (feasible and empty ones).
+    #[test]
+    fn x_range_matches_the_pairs() {
+        let mut state = 99u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut some, mut none) = (0, 0);
+        let mut r = Rows::default();
+        for case in 0..20000 {
+            let mut h = Vec::new();
+            // Every row holds at (u0, x0) by a random margin.
+            let (u0, x0) = (rnd() * 5.0, 0.5 + 0.5 * rnd());
+            for _ in 0..(3 + case % 40) {
+                let (a, b) = (rnd(), rnd() * 3.0);
+                h.push(Half {
+                    a,
+                    b,
+                    c: a * u0 + b * x0 + 0.3 * rnd().abs(),
+                    tag: None,
+                });
+            }
+            for (a, b, c) in [
+                (0.0, -1.0, 0.0),
+                (0.0, 1.0, BIG),
+                (1.0, 0.0, BIG),
+                (-1.0, 0.0, BIG),
+            ] {
+                h.push(Half { a, b, c, tag: None });
+            }
+            if case % 4 == 0 {
+                // Empty: u ≤ -1 - x and u ≥ 1 + x with x ≥ 0.
+                for a in [1.0, -1.0] {
+                    h.push(Half {
+                        a,
+                        b: 1.0,
+                        c: -1.0,
+                        tag: None,
+                    });
+                }
+            }
+            // A cap on x (a velocity limit) on most: the fast path.
+            if case % 5 != 0 {
+                h.push(Half {
+                    a: 0.0,
+                    b: 1.0,
+                    c: x0 + 2.0 * rnd().abs(),
+                    tag: None,
+                });
+            }
+            let fast = x_range(&h, &mut r);
+            let slow = x_range_pairs(&h);
+            match (fast, slow) {
+                (Some(f), Some(s)) => {
+                    some += 1;
+                    let tol = 1e-9 * (1.0 + s.1.abs());
+                    assert!(
+                        (f.0 - s.0).abs() <= tol && (f.1 - s.1).abs() <= tol,
+                        "{f:?} {s:?}"
+                    );
+                }
+                (None, None) => none += 1,
+                (f, s) => {
+                    // Only a set that is a single point up to rounding may differ.
+                    let w = f.or(s).unwrap();
+                    assert!(
+                        (w.1 - w.0).abs() <= 1e-9 * (1.0 + w.1.abs()),
+                        "case {case}: {f:?} {s:?}"
+                    );
+                }
+            }
+        }
+        assert!(some > 1000 && none > 100, "{some} {none}");
+    }
+
+    /// The closed form for cubics against the general root finder.
+    #[test]
+    fn cubic_extremes_match_the_general_ones() {
+        let mut state = 5u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut b = CertBuf::default();
+        for _ in 0..20000 {
+            let p = [rnd(), rnd() * 3.0, rnd() * 10.0, rnd() * 30.0];
+            let (dl, x0) = (0.05 + 0.2 * rnd().abs(), rnd().abs() * 2.0);
+            // x stays >= 0 on the interval, as in every solution.
+            let u = (rnd() * 5.0).max(-x0 / (2.0 * dl));
+            let fast = cubic_extremes(p, dl, x0, u);
+            let slow = general_extremes(&p, dl, x0, u, &mut b);
+            for k in 0..4 {
+                let tol = 1e-9 * (1.0 + slow[k].abs());
+                assert!(
+                    (fast[k] - slow[k]).abs() <= tol,
+                    "{k}: {fast:?} {slow:?} {p:?}"
+                );
+            }
+        }
+    }
+}
+
 /// Reused buffers of the certificate.
 #[derive(Default)]
 struct CertBuf {
@@ -975,6 +1309,17 @@ fn interval_extremes(pre: &Pre, i: usize, j: usize, x0: f64, u: f64, b: &mut Cer
     let o = pre.order;
     let dl = pre.s[i + 1] - pre.s[i];
     let p = &pre.local[(i * pre.n + j) * o..(i * pre.n + j + 1) * o];
+    if o <= 4 {
+        let mut c = [0.0; 4];
+        c[..o].copy_from_slice(p);
+        return cubic_extremes(c, dl, x0, u);
+    }
+    general_extremes(p, dl, x0, u, b)
+}
+
+/// [`interval_extremes`] for a polynomial of any order `p` (local coefficients).
+fn general_extremes(p: &[f64], dl: f64, x0: f64, u: f64, b: &mut CertBuf) -> [f64; 4] {
+    let o = p.len();
     b.d1.clear();
     b.d1.extend((1..o).map(|k| k as f64 * p[k]));
     b.d2.clear();
@@ -1029,6 +1374,51 @@ fn interval_extremes(pre: &Pre, i: usize, j: usize, x0: f64, u: f64, b: &mut Cer
         let v = poly_eval(&b.d1, s) * (x0 + 2.0 * u * s).max(0.0).sqrt();
         vmin = vmin.min(v);
         vmax = vmax.max(v);
+    }
+    [vmin, vmax, amin, amax]
+}
+
+/// [`interval_extremes`] in closed form for a cubic `q = p0 + p1 σ + p2 σ² + p3 σ³`: the joint
+/// acceleration is the quadratic `A + B σ + C σ²` (`A = p1 u + 2 p2 x0`, `B = 6 (p2 u + p3 x0)`,
+/// `C = 15 p3 u`), whose extreme is at its vertex, and the joint velocity is extreme where the
+/// acceleration is zero (its roots).
+fn cubic_extremes(p: [f64; 4], dl: f64, x0: f64, u: f64) -> [f64; 4] {
+    let (aa, bb, cc) = (
+        p[1] * u + 2.0 * p[2] * x0,
+        6.0 * (p[2] * u + p[3] * x0),
+        15.0 * p[3] * u,
+    );
+    let acc = |s: f64| aa + s * (bb + s * cc);
+    let vel =
+        |s: f64| (p[1] + s * (2.0 * p[2] + s * 3.0 * p[3])) * (x0 + 2.0 * u * s).max(0.0).sqrt();
+    let (a0, a1) = (acc(0.0), acc(dl));
+    let (mut amin, mut amax) = (a0.min(a1), a0.max(a1));
+    let (v0, v1) = (vel(0.0), vel(dl));
+    let (mut vmin, mut vmax) = (v0.min(v1), v0.max(v1));
+    if cc != 0.0 {
+        let sv = -bb / (2.0 * cc);
+        if sv > 0.0 && sv < dl {
+            let a = acc(sv);
+            amin = amin.min(a);
+            amax = amax.max(a);
+        }
+    }
+    let mut roots = [f64::NAN; 2];
+    if cc != 0.0 {
+        let disc = bb * bb - 4.0 * cc * aa;
+        if disc >= 0.0 {
+            let q = -0.5 * (bb + bb.signum() * disc.sqrt());
+            roots = [q / cc, if q != 0.0 { aa / q } else { f64::NAN }];
+        }
+    } else if bb != 0.0 {
+        roots[0] = -aa / bb;
+    }
+    for r in roots {
+        if r > 0.0 && r < dl {
+            let v = vel(r);
+            vmin = vmin.min(v);
+            vmax = vmax.max(v);
+        }
     }
     [vmin, vmax, amin, amax]
 }
@@ -1295,30 +1685,40 @@ pub fn parameterize(
         .torque
         .as_ref()
         .is_some_and(|_| pre.tv.iter().any(|v| *v != 0.0));
+    let mut rows = Rows::default();
     let mut y0: Vec<f64> = Vec::new();
     if viscous {
-        let first = solve(&pre, limits, &sc, &[], xs, xe, &mut h)?;
+        let first = solve(&pre, limits, &sc, &[], xs, xe, &mut h, &mut rows)?;
         y0 = tangent_points(&first.x);
     }
     let mut tw = limits.torque.as_ref().map(|t| Work::new(&t.model));
     let mut cw = limits.tcp_speed.as_ref().map(|t| Work::new(&t.model));
     let mut sm = Sampled::new(n);
     let mut cb = CertBuf::default();
+    // Per interval and joint: |q̇|, |q̈| maxima, torque bounds; per interval the tool speed.
+    let mut vpk = vec![0.0f64; m * n];
+    let mut apk = vec![0.0f64; m * n];
+    let mut tlo = vec![f64::INFINITY; m * n];
+    let mut thi = vec![f64::NEG_INFINITY; m * n];
+    let mut cpk = vec![0.0f64; m];
+    let mut sol = Solved::new(m);
+    let mut marks = Marks::new(m);
+    let mut all = true;
+    let mut bad: Vec<(usize, f64)> = Vec::new();
     for round in 1..=MAX_ROUNDS {
-        let sol = solve(&pre, limits, &sc, &y0, xs, xe, &mut h)?;
-        let mut vpk = vec![0.0f64; n];
-        let mut apk = vec![0.0f64; n];
-        let mut tlo = vec![f64::INFINITY; n];
-        let mut thi = vec![f64::NEG_INFINITY; n];
-        let mut cpk = 0.0f64;
-        let mut bad: Vec<(usize, f64)> = Vec::new();
-        for i in 0..m {
+        marks.round = round as u32;
+        resolve(
+            &pre, limits, &sc, &y0, xs, xe, &mut h, &mut rows, &mut sol, &mut marks, all,
+        )?;
+        bad.clear();
+        for k in 0..marks.redone.len() {
+            let i = marks.redone[k];
             let mut worst = 1.0f64;
             let (x0, u) = (sol.x[i], sol.u[i]);
             for j in 0..n {
                 let [vmin, vmax, amin, amax] = interval_extremes(&pre, i, j, x0, u, &mut cb);
-                vpk[j] = vpk[j].max(vmax.abs()).max(vmin.abs());
-                apk[j] = apk[j].max(amax.abs()).max(amin.abs());
+                vpk[i * n + j] = vmax.abs().max(vmin.abs());
+                apk[i * n + j] = amax.abs().max(amin.abs());
                 for (val, lim) in [
                     (vmax, limits.velocity_upper[j]),
                     (vmin, limits.velocity_lower[j]),
@@ -1332,14 +1732,28 @@ pub fn parameterize(
                 }
             }
             if let (Some(t), Some(w)) = (&limits.torque, tw.as_mut()) {
-                let r = certify_torque(path, &pre, t, w, &mut sm, i, x0, u, &mut tlo, &mut thi);
+                let r = (i * n..(i + 1) * n, i * n..(i + 1) * n);
+                tlo[r.0.clone()].fill(f64::INFINITY);
+                thi[r.1.clone()].fill(f64::NEG_INFINITY);
+                let r = certify_torque(
+                    path,
+                    &pre,
+                    t,
+                    w,
+                    &mut sm,
+                    i,
+                    x0,
+                    u,
+                    &mut tlo[r.0],
+                    &mut thi[r.1],
+                );
                 if r > 1.0 + CERT_TOL {
                     worst = worst.max(r);
                 }
             }
             if let (Some(t), Some(w)) = (&limits.tcp_speed, cw.as_mut()) {
                 let (r, pk) = certify_tcp(path, &pre, t, w, &mut sm, i, x0, u);
-                cpk = cpk.max(pk);
+                cpk[i] = pk;
                 if r > 1.0 + CERT_TOL {
                     worst = worst.max(r);
                 }
@@ -1349,8 +1763,21 @@ pub fn parameterize(
             }
         }
         if bad.is_empty() {
-            let torque_peak = limits.torque.as_ref().map(|_| (tlo, thi));
-            let tcp_peak = limits.tcp_speed.as_ref().map(|_| cpk);
+            let fold = |v: &[f64], init: f64, f: fn(f64, f64) -> f64| -> Vec<f64> {
+                (0..n)
+                    .map(|j| (0..m).fold(init, |acc, i| f(acc, v[i * n + j])))
+                    .collect()
+            };
+            let torque_peak = limits.torque.as_ref().map(|_| {
+                (
+                    fold(&tlo, f64::INFINITY, f64::min),
+                    fold(&thi, f64::NEG_INFINITY, f64::max),
+                )
+            });
+            let tcp_peak = limits
+                .tcp_speed
+                .as_ref()
+                .map(|_| cpk.iter().fold(0.0f64, |a, b| a.max(*b)));
             return finish(
                 path,
                 &pre,
@@ -1359,12 +1786,12 @@ pub fn parameterize(
                 &y0,
                 sol,
                 round,
-                [vpk, apk],
+                [fold(&vpk, 0.0, f64::max), fold(&apk, 0.0, f64::max)],
                 torque_peak,
                 tcp_peak,
             );
         }
-        for (i, r) in bad {
+        for &(i, r) in &bad {
             if !r.is_finite() {
                 return Err(Error::infeasible(format!(
                     "the model could not be evaluated on s in [{:.6}, {:.6}]",
@@ -1374,7 +1801,10 @@ pub fn parameterize(
             }
             // Twice the excess: the neighbours' own tightening moves this interval too.
             sc[i] *= (1.0 - 1e-9) / (r * r);
+            marks.tight[i] = round as u32 + 1;
         }
+        // New tangent points change every interval's constraints.
+        all = viscous;
         if viscous {
             y0 = tangent_points(&sol.x);
         }
