@@ -337,3 +337,35 @@ def test_frame_and_relative_errors_name_the_parameter():
     with pytest.raises(soave.InfeasibleError, match="^move 0:.*unreachable"):
         p.translate([5.0, 0.0, 0.0])
     assert len(p) == 0
+
+
+PLANAR = """<robot name="planar2">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0.25 0 0"/><mass value="5"/>
+    <inertia ixx="0.01" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>
+    <inertia ixx="0.005" iyy="0.03" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" velocity="2" effort="1.0"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.5 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" velocity="2" effort="50"/></joint>
+</robot>"""
+
+
+def test_a_move_over_an_effort_limit_is_slowed_by_dynamic_scaling():
+    # A horizontal two-link arm (no gravity torque): joint 0 needs about 1.6 N m at the
+    # default acceleration and has 1 N m.
+    robot = soave.Robot.from_urdf(PLANAR)
+    p = soave.Program(robot, np.array([0.0, 0.3]))
+    p.joint_to(np.array([2.0, 1.0]))
+    m = p.plan()
+    (s,) = m.slowed()
+    assert s["index"] == 0 and s["torque_joint"] == 0 and s["reason"] == "torque, joint 0"
+    assert s["for_torque"] > 1.1 and s["factor"] == pytest.approx(s["for_torque"])
+    c = m.certificate()
+    assert c["torque_use"][0] <= 1.0
+    d = m.sample(2e-4)
+    tau = np.array([robot.rnea(q, v, a) for q, v, a in zip(d["q"], d["qd"], d["qdd"])])
+    use = np.abs(tau[:, 0]).max() / 1.0
+    assert 0.995 < use <= 1.0  # the smallest slow-down: the limit is used

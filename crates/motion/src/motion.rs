@@ -13,6 +13,10 @@ use std::sync::Arc;
 /// another thread costs microseconds; a point, eval plus RNEA, about 0.3 us).
 const TORQUE_POINTS_PER_THREAD: usize = 4000;
 
+/// Per joint the peak |torque| of a range of grid points, and the (piece, time) of the points
+/// over an effort limit.
+type GridPeaks = (Vec<f64>, Vec<(usize, f64)>);
+
 /// One piece of the timeline: a move alone, or the blend of a move into the next.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Piece {
@@ -32,6 +36,28 @@ pub struct Slowdown {
     pub for_limits: f64,
     /// The part needed for its blends to keep the joint limits (1 when none).
     pub for_blends: f64,
+    /// The part needed to keep the effort limits (dynamic scaling; 1 when none).
+    pub for_torque: f64,
+    /// The joint whose effort limit set `for_torque`.
+    pub torque_joint: Option<usize>,
+}
+
+impl Slowdown {
+    /// Why the move was slowed: "joint limits", "blend", "torque, joint j", joined by "; ".
+    #[must_use]
+    pub fn reason(&self) -> String {
+        let mut r = Vec::new();
+        if self.for_limits > 1.0 {
+            r.push("joint limits".to_string());
+        }
+        if self.for_blends > 1.0 + 1e-12 {
+            r.push("blend".to_string());
+        }
+        if let (true, Some(j)) = (self.for_torque > 1.0, self.torque_joint) {
+            r.push(format!("torque, joint {j}"));
+        }
+        r.join("; ")
+    }
 }
 
 /// When a move runs on the program's clock.
@@ -138,6 +164,8 @@ pub struct Motion {
     duration: f64,
     certificate: Certificate,
     slowed: Vec<Slowdown>,
+    /// (move, time) where a torque, or the bound of one, is over an effort limit.
+    torque_over: Vec<(usize, f64)>,
 }
 
 impl Motion {
@@ -180,6 +208,7 @@ impl Motion {
                 torque_boxes: 0,
             },
             slowed,
+            torque_over: Vec::new(),
         };
         m.torques()?;
         let c = &mut m.certificate;
@@ -200,7 +229,10 @@ impl Motion {
         let dof = self.model.dof();
         let mut windows = Vec::new();
         let mut sampled = vec![false; self.pieces.len()];
+        // the piece of every window
+        let mut window_piece = Vec::new();
         for (k, piece) in self.pieces.iter().enumerate() {
+            window_piece.resize(windows.len(), k.saturating_sub(1));
             let t0 = self.piece_starts[k];
             let t1 = self
                 .piece_starts
@@ -259,6 +291,7 @@ impl Motion {
                 },
             }
         }
+        window_piece.resize(windows.len(), self.pieces.len().saturating_sub(1));
         let limits: Vec<f64> = self
             .model
             .joints()
@@ -267,6 +300,8 @@ impl Motion {
             .collect();
         let mut data = self.model.data();
         let b = torque::bound(&self.model, &mut data, &windows, &limits)?;
+        let mut over: Vec<(usize, f64)> =
+            b.over.iter().map(|&(w, t)| (window_piece[w], t)).collect();
         let mut peak = b.bound;
         let mut reached = b.reached;
 
@@ -294,30 +329,45 @@ impl Motion {
             .max(1);
         let this = &*self;
         let chunk = times.len().div_ceil(parts).max(1);
-        let run = |ts: &[f64]| -> Result<Vec<f64>> {
+        let lim = &limits;
+        let run = |ts: &[f64]| -> Result<GridPeaks> {
             let mut ws = Workspace::new(&this.model);
             let mut s = JointState::zeros(dof);
             let mut peak = vec![0.0; dof];
+            let mut over = Vec::new();
             for &t in ts {
                 this.eval(t, &mut ws, &mut s)?;
                 let tau = soave_robot::rnea(&this.model, &mut ws.data, &s.q, &s.qd, &s.qdd)?;
-                for (p, x) in peak.iter_mut().zip(tau) {
+                for (j, (p, x)) in peak.iter_mut().zip(tau).enumerate() {
                     *p = f64::max(*p, x.abs());
+                    if x.abs() > lim[j] {
+                        over.push((this.piece_at(t), t));
+                    }
                 }
             }
-            Ok(peak)
+            Ok((peak, over))
         };
         // The ranges run on rayon's pool, shared by the whole process (no threads started per
         // plan).
-        let results: Vec<Result<Vec<f64>>> = if parts <= 1 {
+        let results: Vec<Result<GridPeaks>> = if parts <= 1 {
             vec![run(&times)]
         } else {
             times.par_chunks(chunk).map(run).collect()
         };
         for r in results {
-            for (j, x) in r?.into_iter().enumerate() {
+            let (p, o) = r?;
+            for (j, x) in p.into_iter().enumerate() {
                 peak[j] = peak[j].max(x);
                 reached[j] = reached[j].max(x);
+            }
+            over.extend(o);
+        }
+        // the moves of each piece over a limit, with the times to look at
+        self.torque_over.clear();
+        for (k, t) in over {
+            match self.pieces[k] {
+                Piece::Solo(i) => self.torque_over.push((i, t)),
+                Piece::Blend(i) => self.torque_over.extend([(i, t), (i + 1, t)]),
             }
         }
         let c = &mut self.certificate;
@@ -326,6 +376,102 @@ impl Motion {
         c.torque_points = times.len() + b.points;
         c.torque_boxes = b.boxes;
         Ok(())
+    }
+
+    /// The dynamic scaling that brings every move whose torque (or its bound) is over an effort
+    /// limit within the limits: for move `i`, the smallest `k >= 1` such that, with its clock
+    /// `k` times slower, `|tau_dyn / k² + tau_viscous / k + g + tau_coulomb| <= (1 - margin) L`
+    /// at every checked time, for every joint and every smaller speed too (`tau_dyn`: inertia,
+    /// Coriolis and armature; gravity and Coulomb friction do not scale). Checked: the control
+    /// period's grid over the move (its blends included) and every time the certificate flagged.
+    /// Returns `(move, k, joint that sets k)` for the moves to slow.
+    ///
+    /// # Errors
+    /// [`Error::Move`] naming the move, the joint and the torque where gravity (with Coulomb
+    /// friction) alone is over the effort limit: no slowing holds it.
+    pub(crate) fn torque_slowdowns(&self, margin: f64) -> Result<Vec<(usize, f64, usize)>> {
+        let mut moves: Vec<usize> = self.torque_over.iter().map(|&(i, _)| i).collect();
+        moves.sort_unstable();
+        moves.dedup();
+        let model = &*self.model;
+        let dof = model.dof();
+        let mut ws = Workspace::new(model);
+        let mut s = JointState::zeros(dof);
+        let zeros = vec![0.0; dof];
+        let dynamic = soave_robot::Terms {
+            gravity: false,
+            friction: false,
+            armature: true,
+        };
+        let gravity = soave_robot::Terms {
+            gravity: true,
+            friction: false,
+            armature: false,
+        };
+        let mut out = Vec::new();
+        for i in moves {
+            let start = self.starts[i];
+            let end = start + self.steps[i].segment().duration() * self.scales[i];
+            let mut times = soave_traj::grid(start, end.max(start), self.period)?;
+            times.extend(
+                self.torque_over
+                    .iter()
+                    .filter(|&&(m, _)| m == i)
+                    .map(|&(_, t)| t),
+            );
+            let (mut k_most, mut joint) = (1.0f64, 0);
+            for t in times {
+                let t = t.clamp(0.0, self.duration);
+                self.eval(t, &mut ws, &mut s)?;
+                let d = soave_robot::rnea_with(model, &mut ws.data, &s.q, &s.qd, &s.qdd, dynamic)?
+                    .to_vec();
+                let g = soave_robot::rnea_with(model, &mut ws.data, &s.q, &zeros, &zeros, gravity)?;
+                for (j, jt) in model.joints().iter().enumerate() {
+                    let lim = jt.limits.effort;
+                    if !lim.is_finite() {
+                        continue;
+                    }
+                    let fc = jt.friction.coulomb(s.qd[j]);
+                    let c = g[j] + fc;
+                    if c.abs() > lim {
+                        let unit = match jt.kind {
+                            JointKind::Revolute => "N·m",
+                            JointKind::Prismatic => "N",
+                        };
+                        let fraction = if end > start {
+                            ((t - start) / (end - start)).clamp(0.0, 1.0)
+                        } else {
+                            1.0
+                        };
+                        return Err(Error::at_move(
+                            i,
+                            format!(
+                                "joint {j} needs {c:.6} {unit} against gravity and Coulomb \
+                                 friction (gravity {:.6}, friction {fc:.6}) at t = {t:.6} s, \
+                                 over its effort limit {lim} {unit}: no slowing holds it",
+                                g[j]
+                            ),
+                            Some(fraction),
+                        ));
+                    }
+                    // the margin, unless gravity alone is already inside it
+                    let l = if c.abs() < lim * (1.0 - margin) {
+                        lim * (1.0 - margin)
+                    } else {
+                        lim
+                    };
+                    let x = largest_speed(d[j], jt.friction.viscous * s.qd[j], c, l);
+                    if 1.0 / x > k_most {
+                        k_most = 1.0 / x;
+                        joint = j;
+                    }
+                }
+            }
+            if k_most > 1.0 {
+                out.push((i, k_most, joint));
+            }
+        }
+        Ok(out)
     }
 
     /// The arm.
@@ -515,6 +661,40 @@ impl Motion {
         s.time = time;
         Ok(s)
     }
+}
+
+/// The largest `x` in `(0, 1]` with `|a s² + b s + c| <= l` for every `s` in `[0, x]`, given
+/// `|c| <= l` (the torque at speed `x` of the programmed one: `a` the inertial and Coriolis
+/// part, `b` the viscous part, `c` gravity and Coulomb friction).
+fn largest_speed(a: f64, b: f64, c: f64, l: f64) -> f64 {
+    let mut x: f64 = 1.0;
+    // first crossing of a s² + b s + (c - r) = 0 for r = l and r = -l
+    for r in [l, -l] {
+        let c0 = c - r;
+        if a == 0.0 {
+            if b != 0.0 {
+                let s = -c0 / b;
+                if s > 0.0 {
+                    x = x.min(s);
+                }
+            }
+            continue;
+        }
+        let disc = b * b - 4.0 * a * c0;
+        if disc < 0.0 {
+            continue;
+        }
+        let sq = disc.sqrt();
+        // the two roots without cancellation
+        let q = -0.5 * (b + b.signum() * sq);
+        let roots = [q / a, if q != 0.0 { c0 / q } else { f64::INFINITY }];
+        for s in roots {
+            if s > 0.0 {
+                x = x.min(s);
+            }
+        }
+    }
+    x.max(1e-6)
 }
 
 /// The tool twist from the poses already in `data` (after forward kinematics) and `qd`: the

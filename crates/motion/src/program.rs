@@ -34,6 +34,14 @@ pub const LIMIT_TOLERANCE: f64 = 1e-9;
 /// rounding, not on them.
 const SLOW_MARGIN: f64 = 1e-9;
 
+/// How often a program is planned again after slowing moves for their torques, before giving
+/// up.
+const MAX_TORQUE_PASSES: usize = 8;
+
+/// Share of the effort limit kept free when a move is slowed for its torque, so that the
+/// certificate's bound (within [`crate::torque::TOLERANCE`] of the torque) can prove it holds.
+pub const TORQUE_MARGIN: f64 = 1e-3;
+
 /// How often the blends are revisited after slowing moves for them, before giving up.
 const MAX_BLEND_PASSES: usize = 12;
 
@@ -737,10 +745,37 @@ impl Program {
                 "add at least one move before planning",
             ));
         }
-        let mut planner = Planner::new(self);
-        planner.slow_moves()?;
-        planner.make_blends()?;
-        planner.finish()
+        // Plan; where a torque is over an effort limit, slow those moves (dynamic scaling) and
+        // plan again, until the certificate's bound holds.
+        let mut torque = vec![(1.0, None); n];
+        for _ in 0..MAX_TORQUE_PASSES {
+            let mut planner = Planner::new(self, &torque);
+            planner.slow_moves()?;
+            planner.make_blends()?;
+            let motion = planner.finish(&torque)?;
+            let slow = motion.torque_slowdowns(TORQUE_MARGIN)?;
+            if slow.is_empty() {
+                return Ok(motion);
+            }
+            for (i, k, j) in slow {
+                let t: &mut (f64, Option<usize>) = &mut torque[i];
+                t.0 *= k;
+                t.1 = Some(j);
+            }
+        }
+        let i = (0..n)
+            .max_by(|&a, &b| torque[a].0.total_cmp(&torque[b].0))
+            .unwrap_or(0);
+        Err(Error::at_move(
+            i,
+            format!(
+                "the torque of joint {} is still over its effort limit after {MAX_TORQUE_PASSES} \
+                 passes of slowing (by {:.6} so far)",
+                torque[i].1.unwrap_or(0),
+                torque[i].0
+            ),
+            None,
+        ))
     }
 }
 
@@ -766,7 +801,8 @@ pub(crate) struct Planner<'a> {
 }
 
 impl<'a> Planner<'a> {
-    fn new(prog: &'a Program) -> Self {
+    /// A planner whose moves start slowed by the first of `torque` (1 for none).
+    fn new(prog: &'a Program, torque: &[(f64, Option<usize>)]) -> Self {
         let n = prog.steps.len();
         let m = &prog.model;
         Self {
@@ -785,7 +821,7 @@ impl<'a> Planner<'a> {
                 .iter()
                 .map(|j| j.limits.planning_acceleration())
                 .collect(),
-            scales: vec![1.0; n],
+            scales: torque.iter().map(|t| t.0).collect(),
             by_limits: vec![1.0; n],
             by_blends: vec![1.0; n],
             overlaps: vec![0.0; n.saturating_sub(1)],
@@ -951,7 +987,7 @@ impl<'a> Planner<'a> {
             let r = self.ratio(&self.ex);
             if r > 1.0 + LIMIT_TOLERANCE {
                 let f = r * (1.0 + SLOW_MARGIN);
-                self.scales[i] = f;
+                self.scales[i] *= f;
                 self.by_limits[i] = f;
             }
         }
@@ -1166,7 +1202,7 @@ impl<'a> Planner<'a> {
     }
 
     /// Lays the moves on one clock and computes the certificate.
-    fn finish(mut self) -> Result<Motion> {
+    fn finish(mut self, torque: &[(f64, Option<usize>)]) -> Result<Motion> {
         let n = self.steps.len();
         let mut starts = Vec::with_capacity(n);
         let mut t = 0.0;
@@ -1209,11 +1245,14 @@ impl<'a> Planner<'a> {
                 1.0
             };
             if factor > 1.0 {
+                let (for_torque, joint) = torque[i];
                 slowed.push(Slowdown {
                     index: i,
                     factor,
                     for_limits: self.by_limits[i],
-                    for_blends: factor / self.by_limits[i],
+                    for_blends: (factor / (self.by_limits[i] * for_torque)).max(1.0),
+                    for_torque,
+                    torque_joint: joint,
                 });
             }
         }

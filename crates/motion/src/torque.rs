@@ -450,8 +450,10 @@ pub(crate) struct TorqueBound {
     pub points: usize,
     /// Interval enclosures.
     pub boxes: usize,
-    /// (time on the timeline [s], joint) of evaluated points over a joint's effort limit.
-    pub over: Vec<(f64, usize)>,
+    /// (window, time on the timeline [s]) of evaluated points over an effort limit, and of the
+    /// middle and ends of every final box whose bound is over one (where the torque enforcement
+    /// looks).
+    pub over: Vec<(usize, f64)>,
 }
 
 /// Bounds every joint's |torque| over `windows` (see the module's text); `limits` are the
@@ -482,7 +484,7 @@ pub(crate) fn bound(
         for (j, (r, t)) in out.reached.iter_mut().zip(tau).enumerate() {
             *r = r.max(t.abs());
             if t.abs() > limits[j] && out.over.len() < MAX_OVER {
-                out.over.push((win.t0 + 0.5 * (a + b), j));
+                out.over.push((w, win.t0 + 0.5 * (a + b)));
             }
         }
         win.ranges(a, b, &mut iq, &mut iqd, &mut iqdd);
@@ -518,6 +520,11 @@ pub(crate) fn bound(
         if settled || b - a <= MIN_BOX {
             for (bd, x) in out.bound.iter_mut().zip(&u) {
                 *bd = bd.max(*x);
+            }
+            if (0..n).any(|j| u[j] > limits[j]) && out.over.len() < MAX_OVER {
+                let t0 = windows[w].t0;
+                out.over
+                    .extend([t0 + a, t0 + 0.5 * (a + b), t0 + b].map(|t| (w, t)));
             }
             continue;
         }

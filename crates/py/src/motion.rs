@@ -656,7 +656,8 @@ impl PyMotion {
     }
 
     /// The slowed moves: list of dicts with index, factor (new duration / planned),
-    /// for_limits, for_blends.
+    /// for_limits, for_blends, for_torque (dynamic scaling for the effort limits), torque_joint
+    /// (the joint that set it, or None) and reason ('joint limits', 'blend', 'torque, joint j').
     fn slowed<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let l = PyList::empty(py);
         for s in self.inner.slowed() {
@@ -665,6 +666,9 @@ impl PyMotion {
             set!(d, "factor", s.factor)?;
             set!(d, "for_limits", s.for_limits)?;
             set!(d, "for_blends", s.for_blends)?;
+            set!(d, "for_torque", s.for_torque)?;
+            set!(d, "torque_joint", s.torque_joint)?;
+            set!(d, "reason", s.reason())?;
             l.append(d)?;
         }
         Ok(l)
