@@ -13,7 +13,7 @@ SWEEP   ?= 2000
 TEST_FUZZ_EXAMPLES ?= 1500
 FUZZ_EXAMPLES ?= 100000
 
-.PHONY: run test fuzz-rust test-rust test-python fuzz py-dev venv bench fmt clippy doc clean
+.PHONY: run test fuzz-rust test-rust test-python fuzz py-dev venv browser bench fmt clippy doc clean
 
 run:
 	$(CARGO) run --release -q -p soave-cli -- profile double-s --qi 0 --qf 1.2 --vmax 1.5 --amax 4 --jmax 30 \
@@ -53,7 +53,22 @@ fuzz-rust:
 	SOAVE_FUZZ=100000 $(CARGO) test -q --release --test fuzz_traj --test fuzz_geom -p soave-traj -p soave-geom
 	SOAVE_FUZZ=5000 $(CARGO) test -q --profile ci-debug --test fuzz_traj --test fuzz_geom -p soave-traj -p soave-geom
 
-test-python: py-dev
+# Debian's Chromium for the report's browser tests (tests/python/test_report.py): Playwright
+# drives this system browser and never downloads one. Installed with apt-get where missing
+# (as root); elsewhere the tests skip, except under CI=true, where a missing browser fails.
+CHROMIUM ?= /usr/bin/chromium
+browser:
+	@if [ ! -x $(CHROMIUM) ]; then \
+		if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+			apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
+		elif [ "$$CI" = true ]; then \
+			echo "make browser: $(CHROMIUM) is missing and cannot be installed here (needs root and apt-get)"; exit 1; \
+		else \
+			echo "make browser: $(CHROMIUM) is missing (install Debian's chromium); the browser tests will skip"; \
+		fi; \
+	fi
+
+test-python: py-dev browser
 	SOAVE_SWEEP=$(SWEEP) SOAVE_FUZZ_EXAMPLES=$(TEST_FUZZ_EXAMPLES) $(PY) -m pytest -q
 
 # The fuzz at its full budget, with its report (examples, refusals, slowest call per name).

@@ -112,3 +112,8 @@ __all__ += ["Topp", "topp"]
 
 # PDL2 programs (a submodule: soave.pdl.check, soave.pdl.run).
 from . import pdl  # noqa: E402
+
+# The HTML report of a motion or of a `soave run` folder.
+from ._soave import view  # noqa: E402
+
+__all__ += ["view"]

@@ -1,4 +1,5 @@
 # Type stubs of the native module soave._soave. Each area keeps its own section.
+import os
 from typing import Any, Optional, Union, overload
 
 import numpy as np
@@ -514,6 +515,16 @@ class Motion:
     def certificate(self) -> dict[str, Any]:
         """Per-joint peaks (peak_torque: a bound; torque_reached: reached at a point), position
         range, uses of the limits, torque_points, torque_boxes."""
+    def report(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        period: float = 0.002,
+        title: Optional[str] = None,
+        source: Optional[str] = None,
+        urdf: Optional[str | os.PathLike[str]] = None,
+    ) -> str:
+        """Writes the HTML report (3D arm, timeline, plots, moves) to path; returns the path."""
 
 # Time-optimal path parameterization
 
@@ -570,3 +581,20 @@ def _pdl_check(
     source: str, file_name: str, lenient: bool, var: Optional[str], var_name: str, axes: int
 ) -> list[dict[str, Any]]:
     """Diagnostics of a program and of its variable file as dicts (see soave.pdl.Diagnostic)."""
+
+# The HTML report
+
+def view(
+    what: Motion | str | os.PathLike[str],
+    path: Optional[str | os.PathLike[str]] = None,
+    *,
+    robot: Optional[str] = None,
+    tip: Optional[str] = None,
+    program: Optional[str | os.PathLike[str]] = None,
+    period: Optional[float] = None,
+    urdf: Optional[str | os.PathLike[str]] = None,
+) -> str:
+    """Writes the HTML report of a planned Motion (to path, default 'report.html'; period [s],
+    default 0.002; urdf: the URDF its robot came from, for the meshes) or of a soave run output
+    folder (default dir/report.html; robot: a built-in name or URDF file, tip, program); returns
+    the path written."""

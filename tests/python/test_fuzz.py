@@ -1032,6 +1032,33 @@ for _m in ["moves", "blends", "slowed", "certificate"]:
     )
 
 
+# The HTML report: pages written into one temporary folder; soave.view of a Motion, of folders
+# that are no `soave run` output (refused by name) and of things that are neither.
+REPORT_DIR = __import__("tempfile").mkdtemp(prefix="soave-fuzz-report-")
+REPORT_PATH = os.path.join(REPORT_DIR, "report.html")
+
+
+@fuzz("Motion.report", _self=pool("motions"), period=optional(periods(1e-3)), title=optional(TEXT),
+      source=optional(TEXT))
+def _(d):
+    call("Motion.report", d["_self"].report, REPORT_PATH, **kw(d))
+
+
+VIEW_WHAT = st.one_of(
+    pool("motions"),
+    st.sampled_from([REPORT_DIR, os.path.join(REPORT_DIR, "missing"), REPORT_PATH, ""]),
+    NUMBER,
+    TEXT,
+)
+
+
+@fuzz("view", what=VIEW_WHAT, robot=optional(TEXT), period=optional(periods(1e-3)))
+def _(d):
+    what = d["what"]
+    kwargs = kw(d, "what")
+    call("view", soave.view, what, REPORT_PATH if isinstance(what, soave.Motion) else None, **kwargs)
+
+
 
 # Time-optimal path parameterization.
 @fuzz(

@@ -20,6 +20,7 @@ mod interp;
 mod motion;
 mod pdl;
 mod plan;
+mod report;
 mod robot;
 mod topp;
 mod traj;
@@ -44,6 +45,7 @@ fn _soave(m: &Bound<'_, PyModule>) -> PyResult<()> {
     robot::register(m)?;
     motion::register(m)?;
     topp::register(m)?;
+    report::register(m)?;
     pdl::register(m)?;
     Ok(())
 }

@@ -13,7 +13,7 @@ use std::sync::Mutex;
 
 /// Errors of the motion layer: bad parameters as InvalidInputError, errors of one move (they
 /// start with "move i:") as InfeasibleError.
-fn err(e: mo::Error) -> PyErr {
+pub(crate) fn err(e: mo::Error) -> PyErr {
     match e {
         mo::Error::InvalidInput { .. } => InvalidInputError::new_err(e.to_string()),
         mo::Error::Traj(t) => crate::errors::traj(t),
@@ -550,7 +550,7 @@ impl PyProgram {
 /// certificate.
 #[pyclass(name = "Motion", module = "soave", frozen)]
 pub struct PyMotion {
-    inner: mo::Motion,
+    pub(crate) inner: mo::Motion,
     work: Mutex<(mo::Workspace, mo::JointState)>,
 }
 
@@ -568,6 +568,24 @@ impl PyMotion {
 
 #[pymethods]
 impl PyMotion {
+    /// Writes the HTML report of this motion to `path` (one self-contained file: animated 3D
+    /// arm, timeline, joint plots with limit bands, moves table) and returns the path.
+    /// `period` [s]: the sampling of the data the page keeps; `title`: the page's title;
+    /// `source`: a program text shown with line numbers; `urdf`: the URDF file the robot was
+    /// made from, to draw its visual meshes (STL, DAE, OBJ).
+    #[pyo3(signature = (path, *, period = 0.002, title = None, source = None, urdf = None))]
+    fn report(
+        &self,
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        period: f64,
+        title: Option<String>,
+        source: Option<String>,
+        urdf: Option<std::path::PathBuf>,
+    ) -> PyResult<String> {
+        crate::report::write_motion(py, &self.inner, path, period, title, source, urdf)
+    }
+
     /// Total duration [s].
     #[getter]
     fn duration(&self) -> f64 {

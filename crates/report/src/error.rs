@@ -7,7 +7,7 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum Error {
     /// A parameter or a field of the input has a value that is not allowed.
-    #[error("{name}: {message}")]
+    #[error("invalid {name}: {message}")]
     InvalidInput {
         /// The parameter or field (`samples.q`, `trajectory.csv column qd2`, ...).
         name: String,
@@ -15,7 +15,7 @@ pub enum Error {
         message: String,
     },
     /// A file cannot be read, parsed or written.
-    #[error("{}: {message}", path.display())]
+    #[error("invalid file {}: {message}", path.display())]
     File {
         /// The file.
         path: PathBuf,

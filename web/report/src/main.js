@@ -28,7 +28,7 @@ function layout(meta) {
   for (const key of ['limits_held', 'holds', 'within_limits', 'all_limits_held']) {
     if (typeof s[key] === 'boolean') chip('limits held', s[key] ? 'yes' : 'NO', s[key] ? 'ok' : 'bad');
   }
-  if (s.incomplete) chip('run', 'incomplete', 'bad');
+  if (s.incomplete || s.complete === false) chip('run', s.error && s.error.text ? `stopped: ${s.error.text}` : 'incomplete', 'bad');
   chip('samples', meta.samples.count.toLocaleString('en'));
   for (const w of meta.warnings || []) $('div', 'warning', head, w);
 
@@ -140,6 +140,7 @@ class Report {
   }
 
   frame(now) {
+    this.frames = (this.frames || 0) + 1;
     if (this.playing) {
       if (this.lastFrame != null) {
         this.t += ((now - this.lastFrame) / 1000) * this.speed;
@@ -166,6 +167,7 @@ class Report {
       currentMove: this.currentMove,
       currentLine: this.currentLine,
       samples: this.data.n,
+      frames: this.frames || 0,
     };
   }
 }
@@ -316,6 +318,8 @@ async function main() {
     pause: () => r.pause(),
     setSpeed: (s) => r.setSpeed(s),
     nearLimits: () => plots.near.map((v) => ({ ...v })),
+    screen: (p) => arm.screen(p),
+    scene: () => arm.info(),
     // time from the start of navigation to the first drawn frame [ms], and of the set-up alone
     readyAt: performance.now(),
     setupMs: performance.now() - started,

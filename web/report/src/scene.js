@@ -178,6 +178,7 @@ export class ArmView {
         holder.scale.set(...g.scale);
         obj = holder;
       }
+      obj.traverse((o) => { if (o.isMesh) o.userData.visual = true; });
       const place = new THREE.Group();
       setPose(place, v.origin);
       place.add(obj);
@@ -196,6 +197,17 @@ export class ArmView {
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
     this.scene.add(new THREE.Line(g, new THREE.LineBasicMaterial({ color: PATH_COLOR })));
+    // frame the path and the arm's base
+    g.computeBoundingBox();
+    const box = g.boundingBox.clone().expandByPoint(this.base.position);
+    const centre = box.getCenter(new THREE.Vector3());
+    const size = Math.max(box.getSize(new THREE.Vector3()).length() / 2, this.reach * 0.5);
+    this.controls.target.copy(centre);
+    this.camera.position.copy(centre).add(new THREE.Vector3(1.0, -1.25, 0.8).normalize().multiplyScalar(size * 3.0));
+    this.camera.near = size / 100;
+    this.camera.far = size * 100;
+    this.camera.updateProjectionMatrix();
+    this.controls.update();
     const bl = [];
     for (const b of this.meta.blends) {
       const lo = lowerIndex(time, b.start), hi = Math.min(lowerIndex(time, b.end), n - 1);
@@ -260,6 +272,25 @@ export class ArmView {
       else g.quaternion.setFromAxisAngle(this.axes[i], q[i]);
     }
     this.dirty = true;
+  }
+
+  // Where a world point appears on the canvas [CSS px from its top left].
+  screen(p) {
+    const v = new THREE.Vector3(p[0], p[1], p[2]).project(this.camera);
+    return [((v.x + 1) / 2) * this.container.clientWidth, ((1 - v.y) / 2) * this.container.clientHeight];
+  }
+
+  // What the scene holds: visuals from the URDF, their meshes and triangles.
+  info() {
+    let triangles = 0, meshes = 0;
+    this.base.traverse((o) => {
+      if (o.isMesh && o.userData.visual) {
+        meshes++;
+        const g = o.geometry;
+        triangles += (g.index ? g.index.count : g.attributes.position.count) / 3;
+      }
+    });
+    return { visuals: this.meta.robot.visuals.length, visualMeshes: meshes, visualTriangles: triangles, bodies: this.bodies.length };
   }
 
   // The tool point in the world, from the page's own forward kinematics.
