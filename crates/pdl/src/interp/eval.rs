@@ -54,7 +54,7 @@ const MIN32: i64 = i32::MIN as i64;
 const MAX32: i64 = i32::MAX as i64;
 
 /// The 32-bit range check of INTEGER arithmetic (R3).
-#[inline]
+#[inline(always)]
 fn int32(v: Option<i64>, span: Span, what: impl FnOnce() -> String) -> R<Value> {
     match v {
         Some(n) if (MIN32..=MAX32).contains(&n) => Ok(Value::Int(n)),
@@ -616,8 +616,37 @@ fn cmp<T: PartialOrd>(op: BinOp, a: T, b: T) -> bool {
 }
 
 /// A binary operator. `rspan` is the right operand's place (a zero divisor is reported there).
+#[inline]
 pub(crate) fn binary(op: BinOp, a: Value, b: Value, span: Span, rspan: Span) -> R<Value> {
-    use Value::{Bool, Int, Vec3};
+    use Value::{Bool, Int, Real, Vec3};
+    // The common cases first, without the general dispatch below.
+    match (&a, &b) {
+        (Int(x), Int(y)) => {
+            let (x, y) = (*x, *y);
+            match op {
+                BinOp::Add => return int32(x.checked_add(y), span, || format!("{x} + {y}")),
+                BinOp::Sub => return int32(x.checked_sub(y), span, || format!("{x} - {y}")),
+                BinOp::Mul => return int32(x.checked_mul(y), span, || format!("{x} * {y}")),
+                BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => {
+                    return Ok(Bool(cmp(op, x, y)))
+                }
+                _ => {}
+            }
+        }
+        (Real(x), Real(y)) => {
+            let (x, y) = (*x, *y);
+            match op {
+                BinOp::Add => return real(x + y, span, "+"),
+                BinOp::Sub => return real(x - y, span, "-"),
+                BinOp::Mul => return real(x * y, span, "*"),
+                BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => {
+                    return Ok(Bool(cmp(op, x, y)))
+                }
+                _ => {}
+            }
+        }
+        _ => {}
+    }
     match (op, &a, &b) {
         (BinOp::Add, Int(x), Int(y)) => int32(x.checked_add(*y), span, || format!("{x} + {y}")),
         (BinOp::Sub, Int(x), Int(y)) => int32(x.checked_sub(*y), span, || format!("{x} - {y}")),

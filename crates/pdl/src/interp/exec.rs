@@ -63,7 +63,7 @@ impl Interp<'_, '_> {
                     ..
                 } = target.kind
                 {
-                    self.globals[i] = v.coerce(&target.ty);
+                    self.globals[i].set(v.coerce(&target.ty));
                     return Ok(Flow::Next);
                 }
                 let t = self.target(target)?;
@@ -123,7 +123,12 @@ impl Interp<'_, '_> {
                 let place = self.place(var)?;
                 let mut i = a;
                 while if *down { i >= b } else { i <= b } {
-                    self.store(&place, Value::Int(i), var.span, var)?;
+                    match place.root {
+                        super::eval::Root::Global(g) if place.steps.is_empty() => {
+                            self.globals[g].set(Value::Int(i));
+                        }
+                        _ => self.store(&place, Value::Int(i), var.span, var)?,
+                    }
                     match self.body(body)? {
                         None => break,
                         Some(Flow::Next) => {}

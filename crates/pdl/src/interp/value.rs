@@ -148,6 +148,17 @@ pub enum Value {
 }
 
 impl Value {
+    /// Stores `v` (already of this slot's type) here; an INTEGER or REAL over one of its own
+    /// kind is written in place, without dropping a value.
+    #[inline]
+    pub fn set(&mut self, v: Value) {
+        match (&mut *self, &v) {
+            (Value::Int(d), Value::Int(n)) => *d = *n,
+            (Value::Real(d), Value::Real(x)) => *d = *x,
+            _ => *self = v,
+        }
+    }
+
     /// The initial value of a variable of type `t`: uninitialised scalars, arrays and records of
     /// uninitialised elements, empty paths, semaphores at 0.
     #[must_use]
@@ -189,6 +200,7 @@ impl Value {
     /// The value converted for storing into a place of type `t`: INTEGER to REAL, a STRING cut
     /// to the declared length.
     #[must_use]
+    #[inline]
     pub fn coerce(self, t: &Type) -> Value {
         match (t, self) {
             (Type::Real, Value::Int(n)) => Value::Real(n as f64),
