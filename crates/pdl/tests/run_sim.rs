@@ -98,10 +98,10 @@ fn pezzo_runs_on_the_simulated_arm() {
             .unwrap()
     };
     let w1 = wait_end(0.0);
-    assert!(w1 >= 3.0 && w1 < 3.0 + 0.01 + 1e-9, "{w1}");
+    assert!((3.0..3.0 + 0.01 + 1e-9).contains(&w1), "{w1}");
     assert!((m[1].0 - w1).abs() < 1e-9);
     let w2 = wait_end(m[3].1);
-    assert!(w2 >= 12.0 && w2 < 12.01 + 1e-9, "{w2}");
+    assert!((12.0..12.01 + 1e-9).contains(&w2), "{w2}");
     assert!(m[4].0 >= 12.0);
     assert_eq!(r.cycle_starts.len(), 2);
     // The run ends with the last OPEN HAND (0.2 s), after the last move and its settling.
