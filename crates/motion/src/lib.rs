@@ -26,6 +26,7 @@ pub mod motion;
 pub mod profile;
 pub mod program;
 pub mod segment;
+pub mod time_optimal;
 pub mod torque;
 mod window;
 
@@ -36,3 +37,4 @@ pub use motion::{BlendTiming, Certificate, Motion, MotionSamples, MoveTiming, Sl
 pub use profile::{Profile, ProfileKind};
 pub use program::{End, MoveOptions, Path, Program};
 pub use segment::{JointState, Segment, Workspace};
+pub use time_optimal::TimeOptimal;

@@ -197,3 +197,74 @@ fn the_tool_speed_limit_holds_between_grid_points() {
         assert!(p.tcp_speed_peak().unwrap() <= vmax * (1.0 + 1e-9));
     }
 }
+
+/// Resamples `p`: every joint state, torque and tool speed finite, and within the limits.
+fn check_all(p: &Parameterization, m: &Model, tau: &[f64], tcp: f64, rng: &mut ChaCha8Rng) {
+    let n = m.dof();
+    let lo: Vec<f64> = tau.iter().map(|t| -t).collect();
+    let ts = times(p, rng);
+    let (worst, _) = torque_excess(p, m, &lo, tau, &ts);
+    assert!(worst <= 1e-9, "torque excess {worst:e}");
+    let mut d = m.data();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for &t in &ts {
+        p.eval_into(t, &mut q, &mut qd, &mut qdd);
+        assert!(
+            q.iter().chain(&qd).chain(&qdd).all(|v| v.is_finite()),
+            "NaN at {t}"
+        );
+        let j = jacobian(m, &mut d, &q).unwrap();
+        let v =
+            (j.fixed_rows::<3>(0) * soave_robot::nalgebra::DVector::from_column_slice(&qd)).norm();
+        assert!(v <= tcp * (1.0 + 1e-9), "tool speed {v} at {t}");
+    }
+}
+
+#[test]
+fn degenerate_paths_with_torque_and_tool_speed_give_a_result_or_a_clear_error() {
+    let m = builtin("ur5e").unwrap();
+    let tau: Vec<f64> = m.effort_limits().iter().map(|e| 0.5 * e).collect();
+    let lim = Limits::symmetric(&[2.0; 6], &[8.0; 6])
+        .unwrap()
+        .with_torque(Torque::symmetric(m.clone(), &tau, true).unwrap())
+        .with_tcp_speed(TcpSpeed::new(m.clone(), 0.5).unwrap());
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let o = Options::default();
+    let base = [0.3, -1.2, 1.1, -1.4, 1.2, 0.4];
+    // Duplicate waypoints (the spline stops and turns there).
+    let way: Vec<Vec<f64>> = (0..6)
+        .map(|j| vec![base[j], base[j] + 0.4, base[j] + 0.4, base[j] - 0.2])
+        .collect();
+    let p = parameterize(&spline(&way), &lim, &o).unwrap();
+    check_all(&p, &m, &tau, 0.5, &mut rng);
+    // A full reversal: out along a line and back (q' = 0 at the cusp, s = 0.5).
+    let joints: Vec<soave_traj::PiecewisePolynomial> = (0..6)
+        .map(|j| {
+            let d = 0.3 * (j as f64 - 2.5);
+            soave_traj::PiecewisePolynomial::new(
+                vec![0.0, 1.0],
+                3,
+                vec![base[j], 4.0 * d, -4.0 * d],
+            )
+            .unwrap()
+        })
+        .collect();
+    let cusp = JointPath::new(&joints).unwrap();
+    let p = parameterize(&cusp, &lim, &o).unwrap();
+    check_all(&p, &m, &tau, 0.5, &mut rng);
+    // Through the wrist singularity (joint 4 through 0: joints 3 and 5 align) and the elbow's
+    // (joint 2 through 0: the arm stretched).
+    let way: Vec<Vec<f64>> = (0..6)
+        .map(|j| match j {
+            2 => vec![0.6, 0.0, -0.6],
+            4 => vec![0.5, 0.0, -0.5],
+            _ => vec![base[j], base[j] + 0.2, base[j] + 0.4],
+        })
+        .collect();
+    let p = parameterize(&spline(&way), &lim, &o).unwrap();
+    check_all(&p, &m, &tau, 0.5, &mut rng);
+    // A path that does not move: the path velocity is unbounded, said so.
+    let still: Vec<Vec<f64>> = (0..6).map(|j| vec![base[j]; 4]).collect();
+    let e = parameterize(&spline(&still), &lim, &o).unwrap_err();
+    assert!(e.to_string().contains("unbounded"), "{e}");
+}
