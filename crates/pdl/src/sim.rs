@@ -70,10 +70,6 @@ pub const CODE_SETTLE: &str = "R6";
 /// Times closer than this are equal [s] (rounding of sums of durations).
 const TIME_EPS: f64 = 1e-9;
 
-/// The control period [s] of the plans that only time a chain of joint moves (see
-/// `SimArm::chain_program`).
-const TIMING_PERIOD: f64 = 1e3;
-
 /// Points at which a move is sampled for its peak speeds (the settle model), besides its
 /// breaks.
 const SETTLE_SAMPLES: usize = 64;
@@ -137,6 +133,8 @@ struct Rec {
     blends: bool,
     /// Settling time once it stops [s].
     settle: f64,
+    /// The plan of its blends (`None`: it runs alone, as its segment).
+    plan: Option<PlanRef>,
 }
 
 /// A run of moves each of which (but the last) blends into the next.
@@ -146,8 +144,31 @@ struct Chain {
     t0: f64,
     first: usize,
     last: usize,
-    /// The chain planned (two moves or more).
-    motion: Option<Motion>,
+}
+
+/// The plan that gave a move its times: a blend with the previous move, or its whole chain.
+#[derive(Debug, Clone)]
+struct PlanRef {
+    motion: Arc<Motion>,
+    /// Where the plan's clock starts [s].
+    t0: f64,
+    /// The move's index in the plan.
+    k: usize,
+}
+
+impl PlanRef {
+    /// Whether the plan left the move as its blends found it (no derated ramp, no slowdown for
+    /// a blend).
+    fn untouched(&self) -> bool {
+        !touched(&self.motion, self.k)
+    }
+}
+
+/// Whether move `k` of a plan was changed for its blends (a derated ramp or a slowdown).
+fn touched(m: &Motion, k: usize) -> bool {
+    m.slowed()
+        .iter()
+        .any(|s| s.index == k && s.for_blends > 1.0)
 }
 
 /// A destination as a world TCP pose, the configuration it asks for, and its joints when it
@@ -918,14 +939,7 @@ impl SimArm {
         };
         let mut p = Program::with_shared_model(Arc::clone(&self.model), &q0)?;
         let recs: Vec<&Rec> = self.recs[first..].iter().chain(extra).collect();
-        // The timing of joint moves that blend by a share of their deceleration is exact and
-        // does not depend on the control period, which only sets the torque certificate's grid
-        // here: planned with a long period, that grid is the breaks alone. Cartesian moves and
-        // distance zones are checked on the period's grid, so they keep it.
-        let analytic = recs
-            .iter()
-            .all(|r| r.joint.is_some() && !matches!(r.end, End::FlyDistance { .. }));
-        p.set_period(if analytic { TIMING_PERIOD } else { self.period })?;
+        p.set_period(self.period)?;
         let last = recs.len() - 1;
         for (k, r) in recs.iter().enumerate() {
             let end = if k < last { r.end } else { End::Fine };
@@ -1036,39 +1050,57 @@ impl Arm for SimArm {
             decided: !end.blends(),
             blends: false,
             settle: 0.0,
+            plan: None,
         };
         let queued = self.room_at(now, s.queue_depth);
         let index = self.recs.len();
         // Rule 3: blend into this move when the previous one flies and this one is queued by
         // its fly start, and the blend the planner makes starts no earlier than the queueing.
-        let mut blended: Option<Motion> = None;
+        let mut blended: Option<(Arc<Motion>, f64, usize)> = None;
         if let Some(prev) = self.recs.last() {
             if !prev.decided && queued <= Self::fly_start(prev) + TIME_EPS {
                 let chain = self.chains.last().expect("a move belongs to a chain");
-                let motion = self
-                    .chain_program(chain.first, Some(&rec))
-                    .and_then(|p| p.plan())
-                    .map_err(|e| motion_fault(&rec.label, &e))?;
+                let plan = |first: usize| {
+                    self.chain_program(first, Some(&rec))
+                        .and_then(|p| p.plan())
+                        .map_err(|e| motion_fault(&rec.label, &e))
+                };
+                // Blends interact only through the moves they share: a move that its blends
+                // leave as planned alone (no derated ramp, no slowdown for a blend; a slowdown
+                // for its own limits does not depend on its neighbours) cuts the chain, and the
+                // chain from the latest such move on, planned alone, gives the times that the
+                // whole chain would, provided that move stays untouched by the new blend. So
+                // the cut is tried first and the whole chain planned again only without one.
+                let cut = (chain.first + 1..index)
+                    .rev()
+                    .find(|&k| self.recs[k].plan.as_ref().is_none_or(PlanRef::untouched));
+                let mut attempt = None;
+                if let Some(c) = cut {
+                    let m = plan(c)?;
+                    if !touched(&m, 0) {
+                        attempt = Some((m, self.recs[c].start, c));
+                    }
+                }
+                let (motion, t0, first) = match attempt {
+                    Some(a) => a,
+                    None => (plan(chain.first)?, chain.t0, chain.first),
+                };
                 // Accepted when the blend starts no earlier than the queueing and no move
                 // that had started by then starts at another time (a blend that derates the
                 // ramps of a short move can move its start: the past cannot change).
-                let t0 = chain.t0;
                 let timing = motion.moves();
-                let start = t0 + timing[index - chain.first].start;
-                let past_kept = (chain.first..index).all(|k| {
+                let start = t0 + timing[index - first].start;
+                let past_kept = (first..index).all(|k| {
                     let old = self.recs[k].start;
                     old > queued + TIME_EPS
-                        || (t0 + timing[k - chain.first].start - old).abs() <= TIME_EPS
+                        || (t0 + timing[k - first].start - old).abs() <= TIME_EPS
                 });
                 if start >= queued - TIME_EPS && past_kept {
-                    blended = Some(motion);
+                    blended = Some((Arc::new(motion), t0, first));
                 }
             }
         }
-        if let Some(motion) = blended {
-            let chain = self.chains.last_mut().expect("checked above");
-            let t0 = chain.t0;
-            let first = chain.first;
+        if let Some((motion, t0, first)) = blended {
             let timing = motion.moves();
             let p = self.recs.last_mut().expect("checked above");
             p.decided = true;
@@ -1081,10 +1113,14 @@ impl Arm for SimArm {
                 };
                 r.start = t0 + m.start;
                 r.finish = t0 + m.end;
+                r.plan = Some(PlanRef {
+                    motion: Arc::clone(&motion),
+                    t0,
+                    k,
+                });
             }
             let chain = self.chains.last_mut().expect("checked above");
             chain.last = index;
-            chain.motion = Some(motion);
         } else {
             self.stop_last()?;
             let prev_finish = self.recs.last().map_or(0.0, |r| r.finish);
@@ -1098,7 +1134,6 @@ impl Arm for SimArm {
                 t0: start,
                 first: index,
                 last: index,
-                motion: None,
             });
         }
         if rec.decided {
@@ -1126,21 +1161,18 @@ impl Arm for SimArm {
         if t.is_nan() {
             return Err(fault_setting("time", t, "must be a number [s]"));
         }
-        let k = self.chains.partition_point(|c| c.t0 <= t);
+        // the last move started by t: in a blend, the later of the two, whose plan holds it
+        let k = self.recs.partition_point(|r| r.start <= t);
         if k == 0 {
             return Ok(self.q0.clone());
         }
-        let c = &self.chains[k - 1];
-        let last = &self.recs[c.last];
+        let last = &self.recs[k - 1];
         if t >= last.finish {
             return Ok(last.qf.clone());
         }
-        let r = match &c.motion {
-            Some(m) => m.eval(t - c.t0, &mut self.ws, &mut self.state),
-            None => {
-                let r = &self.recs[c.first];
-                r.seg.eval(t - r.start, &mut self.ws, &mut self.state)
-            }
+        let r = match &last.plan {
+            Some(p) => p.motion.eval(t - p.t0, &mut self.ws, &mut self.state),
+            None => last.seg.eval(t - last.start, &mut self.ws, &mut self.state),
         };
         r.map_err(|e| motion_fault(&last.label, &e))?;
         Ok(self.state.q.clone())

@@ -826,3 +826,109 @@ fn finish_without_moves_and_trait_basics() {
     assert!(SimArm::new(puma(), &[0.0; 5], 0.002).is_err());
     assert!(SimArm::new(puma(), &home(), 0.0).is_err());
 }
+
+#[test]
+fn a_long_blended_chain_keeps_the_final_plan_times() {
+    // eight joint moves that all fly (ADVANCE), then a fine one: every start as reported
+    let qs = [Q1, Q2, Q3, Q1, Q2, Q3, Q1, Q2, Q3];
+    let mut arm = arm();
+    let mut got = Vec::new();
+    for (k, q) in qs.iter().enumerate() {
+        let fly = k + 1 < qs.len();
+        let mut c = cmd(MoveKind::Joint, joints(q), fly, fly);
+        c.settings.fly_per = 70.0;
+        got.push(arm.queue(0.0, &c).unwrap());
+    }
+    let rec = arm.finish().unwrap();
+    let m = rec.motion.unwrap();
+    assert!(m.blends().len() >= 6, "{:?}", m.blends());
+    // the last move's end is its final one (nothing blends after it); the resume time too
+    let last = got.last().unwrap();
+    assert!(
+        close(last.end, rec.moves[8].end, 1e-9),
+        "{last:?} {:?}",
+        rec.moves[8]
+    );
+    assert!(close(last.resume_at, m.duration(), 1e-9));
+    assert!(m.certificate().holds(1e-9));
+}
+
+/// The lecture's program, examples/pezzo.pdl with its taught positions, on the simulated
+/// PUMA 560 through the interpreter: three cycles, a piece present from 0.5 s, rejected in the
+/// second cycle.
+#[test]
+fn pezzo_runs_on_the_simulated_arm() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/");
+    let src = std::fs::read_to_string(format!("{dir}pezzo.pdl")).unwrap();
+    let var = std::fs::read_to_string(format!("{dir}pezzo.lsv")).unwrap();
+    let t = std::time::Instant::now();
+    let (checked, vars, vdiags) = soave_pdl::check_with_vars(
+        "pezzo.pdl",
+        &src,
+        &var,
+        &[6],
+        &soave_pdl::Options::default(),
+    );
+    assert!(!checked.has_errors() && vdiags.is_empty());
+    let scenario = "[[event]]\ntime = 0.5\nport = '$DIN[1]'\nvalue = true\n";
+    let opts = soave_pdl::RunOptions {
+        cycles: 3,
+        vars,
+        io: soave_pdl::io::Scenario::parse(scenario).unwrap(),
+        ..soave_pdl::RunOptions::default()
+    };
+    let mut arm = arm();
+    let r = soave_pdl::run(checked.program.as_ref().unwrap(), &mut arm, &opts);
+    let elapsed = t.elapsed();
+    assert!(r.completed(), "{:?}", r.error_line("pezzo.pdl"));
+    assert_eq!(r.moves, 9);
+    let m = r.motion.as_ref().unwrap();
+    let moves: Vec<(f64, f64)> = r
+        .timeline
+        .iter()
+        .filter_map(|e| match e.kind {
+            soave_pdl::run::EventKind::Move { start, end, .. } => Some((start, end)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(moves.len(), 9);
+    // the moves follow each other, each after the previous one's end, and match the plan
+    let planned = m.moves();
+    let mut k = 0;
+    for w in moves.windows(2) {
+        assert!(w[1].0 >= w[0].1 - 1e-9, "{moves:?}");
+    }
+    for p in planned.iter().filter(|p| p.kind != "dwell") {
+        assert!(close(p.start, moves[k].0, 1e-9) && close(p.end, moves[k].1, 1e-9));
+        k += 1;
+    }
+    assert_eq!(k, 9);
+    // riposo is reached: the tool at the end of the first move is the taught pose (ZYZ)
+    let mut ws = soave_motion::Workspace::new(m.model());
+    let mut st = soave_motion::JointState::zeros(6);
+    let (tcp, _) = m.tcp(moves[0].1, &mut ws, &mut st).unwrap();
+    let want = Vector3::new(0.346624, -0.15005, 0.97145);
+    assert!(
+        (tcp.translation.vector - want).norm() < 1e-9,
+        "{:?}",
+        tcp.translation
+    );
+    let deg = std::f64::consts::PI / 180.0;
+    let rz = |a: f64| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a * deg);
+    let ry = |a: f64| UnitQuaternion::from_axis_angle(&Vector3::y_axis(), a * deg);
+    let r_want = (rz(-180.0) * ry(57.296) * rz(-180.0)).to_rotation_matrix();
+    assert!((tcp.rotation.matrix() - r_want.matrix()).norm() < 1e-9);
+    assert!(m.certificate().holds(1e-6));
+    // the program ends with OPEN HAND after the arm has settled at its last target
+    assert!(
+        r.end_time >= m.duration() - 1e-9,
+        "{} {}",
+        r.end_time,
+        m.duration()
+    );
+    eprintln!(
+        "pezzo, 3 cycles: {elapsed:?} (check, run, plan), cycle time {:.3} s, motion {:.3} s",
+        r.cycle_starts.get(1).copied().unwrap_or(0.0),
+        m.duration()
+    );
+}
