@@ -50,10 +50,11 @@ fn same_type(param: &Type, arg: &Type) -> bool {
     }
 }
 
-impl Interp<'_, '_> {
+impl<'p> Interp<'p, '_> {
     /// Calls user routine `r` with `args`; a function's value, or `Uninit` for a procedure.
     pub(crate) fn call_routine(&mut self, r: usize, args: &[Expr], span: Span) -> R<Value> {
-        let routine = &self.prog.routines[r];
+        let prog: &'p crate::ast::Program = self.prog;
+        let routine = &prog.routines[r];
         let Some(body) = &routine.body else {
             return Err(rt(
                 "R9",

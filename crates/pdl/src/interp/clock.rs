@@ -1,6 +1,7 @@
 //! Simulated time and I/O: the clock, the scenario's inputs, scheduled outputs, WAIT FOR and
 //! DELAY.
 
+use super::handlers::Pending;
 use super::sysvars::{from_io, io_value};
 use super::{rt, Interp, R};
 use crate::ast::Expr;
@@ -21,8 +22,9 @@ impl Interp<'_, '_> {
         }
     }
 
-    /// Moves the clock to `t` (never back), applying every input change and scheduled output
-    /// up to it, in time order, each an event on the current line.
+    /// Moves the clock to `t` (never back), applying every input change and scheduled change
+    /// up to it in time order, each an event on the current line. While a condition handler
+    /// watches an expression, the clock stops at every 10 ms scan to evaluate it.
     pub(crate) fn advance_to(&mut self, t: f64) -> R<()> {
         let t = t.max(self.now);
         if t > self.opts.max_time {
@@ -41,6 +43,23 @@ impl Interp<'_, '_> {
                 ),
             ));
         }
+        while self.watch > 0 && !self.in_handler {
+            // The next instant of the 10 ms grid (from time 0) after the clock.
+            let next = ((self.now / SCAN + 1e-9).floor() + 1.0) * SCAN;
+            if next >= t {
+                break;
+            }
+            self.advance_plain(next)?;
+            self.check_handlers()?;
+        }
+        self.advance_plain(t)?;
+        if self.watch > 0 && !self.in_handler {
+            self.check_handlers()?;
+        }
+        Ok(())
+    }
+
+    fn advance_plain(&mut self, t: f64) -> R<()> {
         loop {
             let input = self
                 .opts
@@ -67,21 +86,36 @@ impl Interp<'_, '_> {
                     self.event(EventKind::Input { port, value });
                 }
                 (_, Some((i, tp))) => {
-                    let (_, id, index, v, line) = self.pending.remove(i);
+                    let (_, what, line) = self.pending.remove(i);
                     self.now = self.now.max(tp);
                     let saved = self.line;
                     self.line = line;
-                    let port = format!("{}[{index}]", crate::tables::SysVarId(id).info().name);
-                    let value = io_value(&v);
-                    self.ports.insert((id, index), v);
-                    self.event(EventKind::Output { port, value });
+                    let r = self.apply(what);
                     self.line = saved;
+                    r?;
                 }
                 _ => break,
             }
         }
         self.now = t;
         Ok(())
+    }
+
+    fn apply(&mut self, what: Pending) -> R<()> {
+        match what {
+            Pending::Output { id, index, value } => {
+                let port = format!("{}[{index}]", crate::tables::SysVarId(id).info().name);
+                let v = io_value(&value);
+                self.ports.insert((id, index), value);
+                self.event(EventKind::Output { port, value: v });
+                Ok(())
+            }
+            Pending::Fire { number, at_end } => self.fire_attached(number, at_end),
+            Pending::Detach { number } => {
+                self.set_enabled(number, false);
+                Ok(())
+            }
+        }
     }
 
     /// `WAIT FOR cond`: the condition is evaluated now and then every [`SCAN`] seconds of
@@ -155,8 +189,9 @@ impl Interp<'_, '_> {
     }
 
     /// Schedules an output change at `t`.
-    pub(crate) fn schedule(&mut self, t: f64, id: u16, index: i64, v: super::value::Value) {
-        self.pending.push((t, id, index, v, self.line));
+    pub(crate) fn schedule(&mut self, t: f64, id: u16, index: i64, value: super::value::Value) {
+        self.pending
+            .push((t, Pending::Output { id, index, value }, self.line));
     }
 
     /// Records an event at time `t` on the current line.

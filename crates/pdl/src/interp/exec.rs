@@ -7,7 +7,7 @@ use crate::diag::Span;
 use crate::run::{EventKind, HandActionKind};
 use crate::tables::{self, PredefValue};
 
-impl Interp<'_, '_> {
+impl<'p> Interp<'p, '_> {
     /// Counts one step against the statement budget (R8).
     #[inline]
     pub(crate) fn tick(&mut self) -> R<()> {
@@ -32,7 +32,7 @@ impl Interp<'_, '_> {
     }
 
     /// Runs a statement list.
-    pub(crate) fn block(&mut self, stmts: &[Stmt]) -> R<Flow> {
+    pub(crate) fn block(&mut self, stmts: &'p [Stmt]) -> R<Flow> {
         for s in stmts {
             let f = self.stmt(s)?;
             if f != Flow::Next {
@@ -44,7 +44,7 @@ impl Interp<'_, '_> {
 
     /// Runs a loop body: BREAK ends the loop (`None`), CONTINUE and the end go on.
     #[inline]
-    fn body(&mut self, stmts: &[Stmt]) -> R<Option<Flow>> {
+    fn body(&mut self, stmts: &'p [Stmt]) -> R<Option<Flow>> {
         match self.block(stmts)? {
             Flow::Break => Ok(None),
             Flow::Next | Flow::Continue => Ok(Some(Flow::Next)),
@@ -52,7 +52,10 @@ impl Interp<'_, '_> {
         }
     }
 
-    fn stmt(&mut self, s: &Stmt) -> R<Flow> {
+    fn stmt(&mut self, s: &'p Stmt) -> R<Flow> {
+        if self.watch > 0 && !self.in_handler {
+            self.check_handlers()?;
+        }
         self.line = s.span.line;
         self.tick()?;
         match &s.kind {
@@ -245,12 +248,19 @@ impl Interp<'_, '_> {
             StmtKind::ExitCycle => return Ok(Flow::ExitCycle),
             StmtKind::Break => return Ok(Flow::Break),
             StmtKind::Continue => return Ok(Flow::Continue),
-            StmtKind::Condition { .. } | StmtKind::EnableCondition { .. } => {
-                return Err(rt(
-                    "R9",
-                    s.span,
-                    "condition handlers are not supported by the interpreter yet (docs/pdl2.md)",
-                ))
+            StmtKind::Condition {
+                number,
+                nodisable,
+                whens,
+            } => {
+                if self.in_handler {
+                    return Err(Self::no_handler_here(s.span));
+                }
+                self.define_handler(number, *nodisable, whens)?;
+            }
+            StmtKind::EnableCondition { enable, number } => {
+                let n = self.handler_number(number)?;
+                self.set_enabled(n, *enable);
             }
             StmtKind::CancelAll
             | StmtKind::Lock

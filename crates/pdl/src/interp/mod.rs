@@ -15,6 +15,7 @@ mod call;
 mod clock;
 mod eval;
 mod exec;
+mod handlers;
 mod motion;
 mod sysvars;
 pub mod value;
@@ -77,9 +78,15 @@ pub(crate) struct Interp<'p, 'a> {
     ports: HashMap<(u16, i64), Value>,
     /// `$TIMER[i]`: (time set [s], value set [ms]).
     timers: HashMap<i64, (f64, i64)>,
-    /// Condition-free scheduled output changes (PULSE ends, hand outputs): time, port, index,
-    /// value, line.
-    pending: Vec<(f64, u16, i64, Value, u32)>,
+    /// Scheduled changes (PULSE ends, hand outputs, attached condition handlers): time, what,
+    /// the line of the statement that scheduled it.
+    pending: Vec<(f64, handlers::Pending, u32)>,
+    /// Condition handlers by number, once their CONDITION statement has run.
+    handlers: HashMap<i64, handlers::Handler<'p>>,
+    /// How many enabled handlers have a `WHEN expr` to watch.
+    watch: usize,
+    /// Whether a handler's actions are running (no handler fires inside another).
+    in_handler: bool,
     /// The next scenario event to apply.
     next_input: usize,
     /// The clock [s].
@@ -143,6 +150,9 @@ impl<'p, 'a> Interp<'p, 'a> {
             ports: HashMap::new(),
             timers: HashMap::new(),
             pending: Vec::new(),
+            handlers: HashMap::new(),
+            watch: 0,
+            in_handler: false,
             next_input: 0,
             now: 0.0,
             line: prog.name.span.line,

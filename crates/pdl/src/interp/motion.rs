@@ -180,6 +180,7 @@ impl Interp<'_, '_> {
         };
         // WITH overrides, for this move only.
         let mut with: Vec<(SysVarId, Value)> = Vec::new();
+        let mut conditions: Vec<i64> = Vec::new();
         for w in &m.with {
             match w {
                 WithItem::Set {
@@ -196,11 +197,8 @@ impl Interp<'_, '_> {
                     return Err(rt("R9", *span, format!("{name} is not resolved")))
                 }
                 WithItem::Condition(e) => {
-                    return Err(rt(
-                        "R9",
-                        e.span,
-                        "WITH CONDITION: condition handlers are not supported by the interpreter yet (docs/pdl2.md)",
-                    ))
+                    let n = self.handler_number(e)?;
+                    conditions.push(n);
                 }
             }
         }
@@ -236,7 +234,7 @@ impl Interp<'_, '_> {
                     None => Destination::To(to),
                 };
                 let cmd = make(dest, Self::target_name(target), m.fly, m.advance, settings);
-                self.queue(&cmd, span)
+                self.queue(&cmd, span, &conditions)
             }
             Dest::Near { target, by } => {
                 let t = self.eval_target(target)?;
@@ -251,7 +249,7 @@ impl Interp<'_, '_> {
                     m.advance,
                     settings,
                 );
-                self.queue(&cmd, span)
+                self.queue(&cmd, span, &conditions)
             }
             Dest::Away(d) => {
                 let d = self.eval_num(d)?;
@@ -262,7 +260,7 @@ impl Interp<'_, '_> {
                     m.advance,
                     settings,
                 );
-                self.queue(&cmd, span)
+                self.queue(&cmd, span, &conditions)
             }
             Dest::Relative { by, frame } => {
                 let v = self.vector(by)?;
@@ -276,7 +274,7 @@ impl Interp<'_, '_> {
                     m.advance,
                     settings,
                 );
-                self.queue(&cmd, span)
+                self.queue(&cmd, span, &conditions)
             }
             Dest::About { axis, angle, frame } => {
                 let v = self.vector(axis)?;
@@ -299,7 +297,7 @@ impl Interp<'_, '_> {
                     m.advance,
                     settings,
                 );
-                self.queue(&cmd, span)
+                self.queue(&cmd, span, &conditions)
             }
             Dest::Along { path, from, to } => {
                 let nodes = match self.eval(path)? {
@@ -382,7 +380,7 @@ impl Interp<'_, '_> {
                         m.advance || !last_node,
                         s,
                     );
-                    self.queue(&cmd, span)?;
+                    self.queue(&cmd, span, &conditions)?;
                     if last_node {
                         break;
                     }
@@ -405,7 +403,7 @@ impl Interp<'_, '_> {
     }
 
     /// Queues one command and moves the clock to its resume time.
-    fn queue(&mut self, cmd: &MoveCommand, span: Span) -> R<()> {
+    fn queue(&mut self, cmd: &MoveCommand, span: Span, conditions: &[i64]) -> R<()> {
         let q = self
             .arm
             .queue(self.now, cmd)
@@ -423,6 +421,9 @@ impl Interp<'_, '_> {
             event,
             index: q.index,
         });
+        for &n in conditions {
+            self.attach(n, q.start, q.end);
+        }
         if q.resume_at.is_finite() {
             self.advance_to(q.resume_at)?;
         }
