@@ -73,10 +73,34 @@ impl<P: Path> TimedPath<P> {
     /// Joins a path and a law whose parameter goes from 0 to the path's length.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) when the law's length differs from the path's.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) when the law's length differs from the path's,
+    /// or when its speed or the certified acceleration bound ([`TimedPath::peaks`]) on this
+    /// path is beyond the range of f64.
     pub fn new(path: P, law: ParameterLaw) -> Result<Self> {
         law.expect_length(path.length(), "path length", "m")?;
-        Ok(Self { path, law })
+        Self { path, law }.bounded("law", None)
+    }
+
+    /// `self` when its peaks are finite, else an error naming `name` with `value` (the input
+    /// that set them; `None`: the peak itself).
+    fn bounded(self, name: &str, value: Option<f64>) -> Result<Self> {
+        let pk = self.peaks();
+        if pk.speed.is_finite() && pk.acceleration.is_finite() {
+            return Ok(self);
+        }
+        let peak = if pk.speed.is_finite() {
+            pk.acceleration
+        } else {
+            pk.speed
+        };
+        Err(crate::Error::invalid(
+            name,
+            value.unwrap_or(peak),
+            format!(
+                "gives this path a speed of {} m/s and a certified acceleration (sqrt(sddot^2 + (sdot^2 kappa)^2)) of {} m/s², beyond the range of f64; lower it",
+                pk.speed, pk.acceleration
+            ),
+        ))
     }
 
     /// Drives the path with any Part I plan whose position goes from 0 to the path length \[m\].
@@ -114,7 +138,9 @@ impl<P: Path> TimedPath<P> {
             (max_velocity, max_acceleration)
         };
         let l = path.length();
-        Self::new(path, ParameterLaw::min_time(law, l, v, a)?)
+        let law = ParameterLaw::min_time(law, l, v, a)?;
+        law.expect_length(l, "path length", "m")?;
+        Self { path, law }.bounded("max_acceleration", Some(max_acceleration))
     }
 
     /// The same motion slowed down uniformly to `duration` \[s\].
@@ -160,8 +186,10 @@ impl<P: Path> TimedPath<P> {
             point,
             position: point.position,
             velocity: point.tangent * sd,
-            acceleration: point.tangent * sdd + second * (sd * sd),
-            jerk: point.tangent * sddd + second * (3.0 * sd * sdd) + point.third * (sd * sd * sd),
+            // sdot multiplied in one factor at a time: zero where the path is straight (second
+            // and third derivatives zero) even where a power of sdot overflows.
+            acceleration: point.tangent * sdd + second * sd * sd,
+            jerk: point.tangent * sddd + second * sd * (3.0 * sdd) + point.third * sd * sd * sd,
         }
     }
 
@@ -169,7 +197,9 @@ impl<P: Path> TimedPath<P> {
     #[must_use]
     pub fn peaks(&self) -> PointPeaks {
         let p = self.law.peaks();
-        let normal = p.velocity * p.velocity * self.path.max_curvature();
+        // sdot (sdot kappa): zero on a straight path even where sdot^2 overflows, and finite
+        // wherever the law kept sdot^2 kappa within the limit.
+        let normal = p.velocity * (p.velocity * self.path.max_curvature());
         PointPeaks {
             speed: p.velocity,
             acceleration: p.acceleration.hypot(normal),

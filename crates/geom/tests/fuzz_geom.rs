@@ -6,31 +6,9 @@
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use proptest::test_runner::Config;
 use soave_geom::*;
+use soave_testkit::fuzz::{config, wild};
 use soave_traj::LawSpec;
-
-fn config() -> Config {
-    Config {
-        cases: soave_testkit::fuzz_cases(),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
-
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        1 => Just(f64::NAN),
-        1 => Just(f64::INFINITY),
-        1 => Just(f64::NEG_INFINITY),
-        2 => Just(0.0),
-        1 => Just(5e-324),
-        1 => Just(1e300),
-        1 => Just(-1e300),
-        1 => Just(1e-300),
-        8 => -2.0..2.0f64,
-    ]
-}
 
 fn point() -> impl Strategy<Value = Vector3<f64>> {
     (wild(), wild(), wild()).prop_map(|(x, y, z)| Vector3::new(x, y, z))
@@ -100,7 +78,12 @@ proptest! {
         }
         match Arc::through(a, b, c) {
             Ok(arc) => {
-                prop_assert!(arc.length().is_finite() && arc.radius().is_finite());
+                prop_assert!(
+                    arc.length().is_finite() && arc.radius().is_finite(),
+                    "arc through {a:?}, {b:?}, {c:?}: length {}, radius {}",
+                    arc.length(),
+                    arc.radius()
+                );
                 check_timed(TimedPath::min_time(arc, spec, vmax, amax), at)?;
             }
             Err(e) => named(&e)?,
@@ -115,4 +98,60 @@ proptest! {
             }
         }
     }
+}
+
+/// What the fuzz found once it drew the floats of soave-testkit (those of the traj fuzz).
+#[test]
+fn fuzz_regressions_huge_paths_and_limits() {
+    // A 1.3e77 m segment at limits of 1e300: sdot^2 overflows, the straight path has no
+    // normal acceleration; it was 0 * inf = NaN in the peaks and the states.
+    let seg = Segment::new(Vector3::new(0.0, 1.328e77, 0.0), Vector3::zeros()).unwrap();
+    let tp = TimedPath::min_time(
+        seg,
+        LawSpec::parse("trapezoid", None).unwrap(),
+        1e300,
+        1e300,
+    )
+    .unwrap();
+    let pk = tp.peaks();
+    assert_eq!(pk.acceleration, pk.tangential_acceleration);
+    assert!(
+        pk.acceleration.is_finite() && pk.speed.is_finite(),
+        "{pk:?}"
+    );
+    for t in [0.0, 0.3 * tp.duration(), tp.duration()] {
+        let st = tp.eval(t);
+        assert!(
+            st.acceleration
+                .iter()
+                .chain(&st.jerk)
+                .all(|x| x.is_finite()),
+            "{st:?}"
+        );
+    }
+    // An arc through points of 1e130 m: the cross products squared overflowed (NaN centre).
+    let (a, b, c) = (
+        Vector3::new(0.0, 0.0, 1.6),
+        Vector3::zeros(),
+        Vector3::new(0.0, 1.2, 0.0),
+    );
+    let unit = Arc::through(a, b, c).unwrap();
+    let big = Arc::through(a * 1e130, b * 1e130, c * 1e130).unwrap();
+    assert!((big.radius() / (unit.radius() * 1e130) - 1.0).abs() < 1e-14);
+    assert!((big.length() / (unit.length() * 1e130) - 1.0).abs() < 1e-14);
+    // amax = f64::MAX on an arc: the certified bound hypot(sddot, sdot^2 kappa) overflows;
+    // an error naming the limit, not an infinite peak.
+    let e = TimedPath::min_time(
+        unit,
+        LawSpec::parse("trapezoid", None).unwrap(),
+        1e300,
+        f64::MAX,
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with(&format!("invalid max_acceleration = {}", f64::MAX))
+            && e.to_string().contains("inf m/s²"),
+        "{e}"
+    );
 }

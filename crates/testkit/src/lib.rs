@@ -4,7 +4,8 @@
 //!   `SOAVE_SWEEP` (default 2000), parsed by one rule: an unparsable value fails the test run
 //!   loudly instead of silently running the default.
 //! - [`fuzz_cases`]: the number of proptest cases of the `fuzz_*` targets, from `SOAVE_FUZZ`
-//!   (default 256; `SOAVE_FUZZ=100000` for a long run).
+//!   (default 256; `SOAVE_FUZZ=100000` for a long run); [`fuzz::config`] and [`fuzz::wild`],
+//!   the proptest settings and the float generator those targets share.
 //! - [`dense_max`], [`dense_peaks`] and [`check_tight`]: a certificate must be sound (no sample
 //!   above it) **and tight** (equal to the dense maximum within a tolerance), so a peak that
 //!   over-reports twofold fails as surely as one that under-reports.
@@ -60,6 +61,50 @@ pub fn sweep_div(div: usize) -> usize {
 pub fn fuzz_cases() -> u32 {
     let n = count_from_env("SOAVE_FUZZ", DEFAULT_FUZZ as usize);
     u32::try_from(n).unwrap_or_else(|_| panic!("SOAVE_FUZZ = {n}: at most {}", u32::MAX))
+}
+
+/// What the `fuzz_*` proptest targets of every crate share.
+pub mod fuzz {
+    use proptest::prelude::*;
+    use proptest::test_runner::Config;
+
+    /// The targets' proptest settings: [`crate::fuzz_cases`] cases, no failure files (a
+    /// failure prints its shrunk input; `PROPTEST_RNG_SEED` repeats a run).
+    #[must_use]
+    pub fn config() -> Config {
+        Config {
+            cases: crate::fuzz_cases(),
+            failure_persistence: None,
+            ..Config::default()
+        }
+    }
+
+    /// Floats that break things: NaN, infinities, zeros of both signs, subnormals, the
+    /// extremes of the exponent range, and ordinary values of every magnitude.
+    pub fn wild() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            1 => Just(f64::NAN),
+            1 => Just(f64::INFINITY),
+            1 => Just(f64::NEG_INFINITY),
+            2 => Just(0.0),
+            1 => Just(-0.0),
+            1 => Just(5e-324),
+            1 => Just(-2.5e-310),
+            1 => Just(1e300),
+            1 => Just(-1e300),
+            1 => Just(1e-300),
+            1 => Just(f64::MAX),
+            6 => -10.0..10.0f64,
+            4 => (-300.0..300.0f64, any::<bool>()).prop_map(|(e, neg)| {
+                let m = 10f64.powf(e);
+                if neg {
+                    -m
+                } else {
+                    m
+                }
+            }),
+        ]
+    }
 }
 
 /// Samples per piece (or per plan) of the dense search, before the refinement.

@@ -9,7 +9,7 @@
 //! `SOAVE_FUZZ=100000 cargo test --release -p soave-traj --test fuzz_traj`.
 
 use proptest::prelude::*;
-use proptest::test_runner::Config;
+use soave_testkit::fuzz::{config, wild};
 use soave_traj::interp::{
     cubic_spline, eval_sorted_multi_vec, hermite, hermite_heuristic, interpolate,
     overlapped_trapezoids, parabolic_blends, polynomial_through, vandermonde_condition, BlendSpec,
@@ -20,37 +20,6 @@ use soave_traj::{
     polynomial, sample_plan, sync::synchronize, DoubleS, Error, JerkLimits, LawLimits,
     PiecewisePolynomial, Plan, Trajectory, Trapezoid,
 };
-
-fn config() -> Config {
-    Config {
-        cases: soave_testkit::fuzz_cases(),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
-
-/// Floats that break things: NaN, infinities, zeros of both signs, subnormals, the extremes of
-/// the exponent range, and ordinary values of every magnitude.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        1 => Just(f64::NAN),
-        1 => Just(f64::INFINITY),
-        1 => Just(f64::NEG_INFINITY),
-        2 => Just(0.0),
-        1 => Just(-0.0),
-        1 => Just(5e-324),
-        1 => Just(-2.5e-310),
-        1 => Just(1e300),
-        1 => Just(-1e300),
-        1 => Just(1e-300),
-        1 => Just(f64::MAX),
-        6 => -10.0..10.0f64,
-        4 => (-300.0..300.0f64, any::<bool>()).prop_map(|(e, neg)| {
-            let m = 10f64.powf(e);
-            if neg { -m } else { m }
-        }),
-    ]
-}
 
 /// Mostly sane positive values (limits, durations), sometimes wild.
 fn limit() -> impl Strategy<Value = f64> {

@@ -277,14 +277,20 @@ fn circumcircle(
             ));
         }
     }
-    let a = p2 - p1;
-    let b = p3 - p1;
+    // The centre is found in coordinates scaled by a power of two (exact) to at most 1 in
+    // magnitude, where the cross products cannot overflow: unscaled, points of 1e130 m would
+    // square to beyond f64 and give a NaN centre.
+    let top = p1.amax().max(p2.amax()).max(p3.amax());
+    let k = 2f64.powi((top.log2().ceil() as i32).min(1023));
+    let (q1, q2, q3) = (p1 / k, p2 / k, p3 / k);
+    let a = q2 - q1;
+    let b = q3 - q1;
     let w = a.cross(&b);
     let wn = w.norm();
     // The sine of the angle at p1; with all three pairwise distances > 0 it is small only when
     // the points are (nearly) collinear.
     let sine = wn / (a.norm() * b.norm());
-    let sine2 = (p3 - p2).cross(&(p1 - p2)).norm() / ((p3 - p2).norm() * (p1 - p2).norm());
+    let sine2 = (q3 - q2).cross(&(q1 - q2)).norm() / ((q3 - q2).norm() * (q1 - q2).norm());
     if sine < COLLINEAR_TOLERANCE || sine2 < COLLINEAR_TOLERANCE {
         return Err(Error::degenerate(
             "circle points",
@@ -298,6 +304,6 @@ fn circumcircle(
         ));
     }
     let c =
-        p1 + (a.norm_squared() * b.cross(&w) + b.norm_squared() * w.cross(&a)) / (2.0 * wn * wn);
-    Ok((c, (p1 - c).norm(), w / wn))
+        q1 + (a.norm_squared() * b.cross(&w) + b.norm_squared() * w.cross(&a)) / (2.0 * wn * wn);
+    Ok((c * k, (q1 - c).norm() * k, w / wn))
 }
