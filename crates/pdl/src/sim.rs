@@ -99,6 +99,43 @@ impl Segment for Shared {
     }
 }
 
+/// A segment on a clock `k` times slower: `q(t) = q_seg(t / k)`, speeds / k, accelerations
+/// / k², jerks / k³.
+#[derive(Debug, Clone)]
+struct Scaled {
+    seg: Arc<dyn Segment>,
+    k: f64,
+}
+
+impl Segment for Scaled {
+    fn dof(&self) -> usize {
+        self.seg.dof()
+    }
+    fn duration(&self) -> f64 {
+        self.seg.duration() * self.k
+    }
+    fn kind(&self) -> &'static str {
+        self.seg.kind()
+    }
+    fn eval(&self, t: f64, ws: &mut Workspace, out: &mut JointState) -> soave_motion::Result<()> {
+        self.seg.eval(t / self.k, ws, out)?;
+        let r = 1.0 / self.k;
+        for j in 0..out.q.len() {
+            out.qd[j] *= r;
+            out.qdd[j] *= r * r;
+            out.jerk[j] *= r * r * r;
+        }
+        Ok(())
+    }
+    fn breaks(&self) -> Vec<f64> {
+        self.seg.breaks().iter().map(|b| b * self.k).collect()
+    }
+    fn ramps(&self) -> (f64, f64) {
+        let (a, d) = self.seg.ramps();
+        (a * self.k, d * self.k)
+    }
+}
+
 /// How a move is settled after it stops.
 #[derive(Debug, Clone, Copy)]
 struct Settle {
@@ -845,6 +882,40 @@ impl SimArm {
         Ok((Arc::new(mv), opts, qf.to_vec()))
     }
 
+    /// Plans a move that runs alone (it starts and ends at rest) as the final plan will, and
+    /// builds into its segment the slowdown that plan applies: for the effort limits (the
+    /// motion layer slows a move whose certified torque is over one), or for the joint limits
+    /// along a Cartesian move. The final plan then finds nothing to slow, and the move's times
+    /// are its segment's.
+    fn plan_alone(&self, rec: &mut Rec, qi: &[f64], s: &MoveSettings) -> Result<(), ArmFault> {
+        let mut p = Program::with_shared_model(Arc::clone(&self.model), qi)
+            .and_then(|mut p| p.set_period(self.period).map(|()| p))
+            .map_err(|e| motion_fault(&rec.label, &e))?;
+        let m = Self::add(&mut p, rec, End::Fine)
+            .and_then(|_| p.plan())
+            .map_err(|e| motion_fault(&rec.label, &e))?;
+        let Some(k) = m.slowed().iter().find(|x| x.index == 0).map(|x| x.factor) else {
+            return Ok(());
+        };
+        if rec.joint.is_some() {
+            // a joint move slowed uniformly by k is the move under limits v/k, a/k^2
+            let scaled = MoveSettings {
+                speed_override: s.speed_override / k,
+                acc_override: s.acc_override / (k * k),
+                dec_override: s.dec_override / (k * k),
+                ..s.clone()
+            };
+            let (seg, joint, _) = self.joint_segment(qi, &rec.qf, &scaled, &rec.label)?;
+            (rec.seg, rec.joint) = (seg, joint);
+        } else {
+            rec.seg = Arc::new(Scaled {
+                seg: Arc::clone(&rec.seg),
+                k,
+            });
+        }
+        Ok(())
+    }
+
     /// Peak TCP speed [m/s] and peak joint speeds of a move, from samples.
     fn peaks(&mut self, rec: &Rec) -> Result<(f64, Vec<f64>), ArmFault> {
         let seg = &rec.seg;
@@ -1122,6 +1193,7 @@ impl Arm for SimArm {
             let chain = self.chains.last_mut().expect("checked above");
             chain.last = index;
         } else {
+            self.plan_alone(&mut rec, &qi, s)?;
             self.stop_last()?;
             let prev_finish = self.recs.last().map_or(0.0, |r| r.finish);
             let start = queued.max(self.free_at());

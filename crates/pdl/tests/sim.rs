@@ -932,3 +932,49 @@ fn pezzo_runs_on_the_simulated_arm() {
         m.duration()
     );
 }
+
+#[test]
+fn a_move_over_an_effort_limit_is_timed_as_the_final_plan_slows_it() {
+    // the PUMA with joint 1's effort limit at its Coulomb friction plus 60 % of the rest of
+    // what the move from home to Q2 needs
+    let base = puma();
+    let mut p = Program::new(&base, &home()).unwrap();
+    p.joint_to(&Q2, &MoveOptions::default()).unwrap();
+    let peak = p.plan().unwrap().certificate().peak_torque[0];
+    let mut weak = (*base).clone();
+    let f = weak.joints()[0].friction;
+    let coulomb = f.coulomb_positive.max(-f.coulomb_negative);
+    assert!(peak > coulomb * 1.1, "{peak} {coulomb}");
+    weak.joints_mut()[0].limits.effort = coulomb + 0.6 * (peak - coulomb);
+    let weak = Arc::new(weak);
+    let nominal = joint_duration(&home(), &Q2, 100.0);
+    let mut arm = SimArm::at_home(Arc::clone(&weak), 0.002).unwrap();
+    let a = arm
+        .queue(0.0, &cmd(MoveKind::Joint, joints(&Q2), false, false))
+        .unwrap();
+    assert!(
+        a.end > nominal * 1.05,
+        "slowed for the torque: {} vs {nominal}",
+        a.end
+    );
+    let b = arm
+        .queue(
+            a.resume_at,
+            &cmd(MoveKind::Joint, joints(&Q1), false, false),
+        )
+        .unwrap();
+    let rec = arm.finish().unwrap();
+    let m = rec.motion.unwrap();
+    assert!(
+        close(rec.moves[0].end, a.end, 1e-9),
+        "{:?} {a:?}",
+        rec.moves
+    );
+    assert!(close(rec.moves[1].start, b.start, 1e-9) && close(rec.moves[1].end, b.end, 1e-9));
+    let c = m.certificate();
+    assert!(
+        c.torque_use[0] <= 1.0 && c.torque_use[0] > 0.9,
+        "{:?}",
+        c.torque_use
+    );
+}
