@@ -166,20 +166,14 @@ impl RunResult {
     pub fn completed(&self) -> bool {
         self.error.is_none()
     }
-    /// The runtime error as `soave run` prints it: `file:line:col: runtime error CODE: message`.
+    /// The runtime error as `soave run` prints it: `file:line:col: runtime error CODE: message`
+    /// ([`crate::output::runtime_headline`]).
     #[must_use]
     pub fn error_line(&self, file: &str) -> Option<String> {
-        self.error.as_ref().map(|d| runtime_headline(d, file))
+        self.error
+            .as_ref()
+            .map(|d| crate::output::runtime_headline(file, d))
     }
-}
-
-/// A runtime diagnostic's first line: `file:line:col: runtime error CODE: message`.
-#[must_use]
-pub fn runtime_headline(d: &Diagnostic, file: &str) -> String {
-    format!(
-        "{file}:{}:{}: runtime error {}: {}",
-        d.span.line, d.span.col, d.code, d.message
-    )
 }
 
 #[cfg(test)]

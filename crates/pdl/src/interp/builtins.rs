@@ -40,6 +40,89 @@ fn bit(b: i64, span: Span) -> R<u32> {
     }
 }
 
+/// The built-ins the interpreter runs (dispatch without comparing names at each call).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Bi {
+    Abs,
+    Sqrt,
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan2,
+    Exp,
+    Ln,
+    Round,
+    Trunc,
+    Random,
+    Clock,
+    StrLen,
+    StrCat,
+    VarUninit,
+    ArmPos,
+    ArmJntp,
+    Pos,
+    Vec,
+    PosInv,
+    PosFrame,
+    PathLen,
+    BitTest,
+    BitSet,
+    BitClear,
+    Jnt,
+    PosShift,
+    PosXtrt,
+    PosToJntp,
+    JntpToPos,
+    NodeApp,
+    NodeDel,
+    Other,
+}
+
+impl Bi {
+    /// The built-in of a table name.
+    pub(crate) fn of(name: &str) -> Bi {
+        match name {
+            "ABS" => Bi::Abs,
+            "SQRT" => Bi::Sqrt,
+            "SIN" => Bi::Sin,
+            "COS" => Bi::Cos,
+            "TAN" => Bi::Tan,
+            "ASIN" => Bi::Asin,
+            "ACOS" => Bi::Acos,
+            "ATAN2" => Bi::Atan2,
+            "EXP" => Bi::Exp,
+            "LN" => Bi::Ln,
+            "ROUND" => Bi::Round,
+            "TRUNC" => Bi::Trunc,
+            "RANDOM" => Bi::Random,
+            "CLOCK" => Bi::Clock,
+            "STR_LEN" => Bi::StrLen,
+            "STR_CAT" => Bi::StrCat,
+            "VAR_UNINIT" => Bi::VarUninit,
+            "ARM_POS" => Bi::ArmPos,
+            "ARM_JNTP" => Bi::ArmJntp,
+            "POS" => Bi::Pos,
+            "VEC" => Bi::Vec,
+            "POS_INV" => Bi::PosInv,
+            "POS_FRAME" => Bi::PosFrame,
+            "PATH_LEN" => Bi::PathLen,
+            "BIT_TEST" => Bi::BitTest,
+            "BIT_SET" => Bi::BitSet,
+            "BIT_CLEAR" => Bi::BitClear,
+            "JNT" => Bi::Jnt,
+            "POS_SHIFT" => Bi::PosShift,
+            "POS_XTRT" => Bi::PosXtrt,
+            "POS_TO_JNTP" => Bi::PosToJntp,
+            "JNTP_TO_POS" => Bi::JntpToPos,
+            "NODE_APP" => Bi::NodeApp,
+            "NODE_DEL" => Bi::NodeDel,
+            _ => Bi::Other,
+        }
+    }
+}
+
 impl Interp<'_, '_> {
     fn arg_pos(&mut self, e: &Expr) -> R<Pos> {
         let v = self.eval(e)?;
@@ -113,8 +196,8 @@ impl Interp<'_, '_> {
     pub(crate) fn call_builtin(&mut self, b: BuiltinId, args: &[Expr], span: Span) -> R<Value> {
         let info = b.info();
         let deg = |x: f64| x.to_radians();
-        match info.name {
-            "ABS" => match self.eval(&args[0])? {
+        match self.builtin_kinds[b.0 as usize] {
+            Bi::Abs => match self.eval(&args[0])? {
                 Value::Int(n) => {
                     if n == i64::from(i32::MIN) {
                         Err(rt("R3", span, "ABS(-2147483648) overflows INTEGER"))
@@ -124,7 +207,7 @@ impl Interp<'_, '_> {
                 }
                 v => Ok(Value::Real(v.num().unwrap_or(0.0).abs())),
             },
-            "SQRT" => {
+            Bi::Sqrt => {
                 let x = self.eval_num(&args[0])?;
                 if x < 0.0 {
                     return Err(rt(
@@ -135,13 +218,13 @@ impl Interp<'_, '_> {
                 }
                 Ok(Value::Real(x.sqrt()))
             }
-            "SIN" => Ok(Value::Real(deg(self.eval_num(&args[0])?).sin())),
-            "COS" => Ok(Value::Real(deg(self.eval_num(&args[0])?).cos())),
-            "TAN" => {
+            Bi::Sin => Ok(Value::Real(deg(self.eval_num(&args[0])?).sin())),
+            Bi::Cos => Ok(Value::Real(deg(self.eval_num(&args[0])?).cos())),
+            Bi::Tan => {
                 let x = self.eval_num(&args[0])?;
                 finite(deg(x).tan(), &format!("TAN({x})"), span)
             }
-            "ASIN" | "ACOS" => {
+            Bi::Asin | Bi::Acos => {
                 let x = self.eval_num(&args[0])?;
                 if !(-1.0..=1.0).contains(&x) {
                     return Err(rt(
@@ -157,16 +240,16 @@ impl Interp<'_, '_> {
                 };
                 Ok(Value::Real(r.to_degrees()))
             }
-            "ATAN2" => {
+            Bi::Atan2 => {
                 let y = self.eval_num(&args[0])?;
                 let x = self.eval_num(&args[1])?;
                 Ok(Value::Real(y.atan2(x).to_degrees()))
             }
-            "EXP" => {
+            Bi::Exp => {
                 let x = self.eval_num(&args[0])?;
                 finite(x.exp(), &format!("EXP({x})"), span)
             }
-            "LN" => {
+            Bi::Ln => {
                 let x = self.eval_num(&args[0])?;
                 if x <= 0.0 {
                     return Err(rt(
@@ -177,15 +260,15 @@ impl Interp<'_, '_> {
                 }
                 Ok(Value::Real(x.ln()))
             }
-            "ROUND" => {
+            Bi::Round => {
                 let x = self.eval_num(&args[0])?;
                 to_int32(x.round(), &format!("ROUND({x})"), span)
             }
-            "TRUNC" => {
+            Bi::Trunc => {
                 let x = self.eval_num(&args[0])?;
                 to_int32(x.trunc(), &format!("TRUNC({x})"), span)
             }
-            "RANDOM" => {
+            Bi::Random => {
                 let r = self.next_random();
                 match args.first() {
                     None => Ok(Value::Real((r >> 11) as f64 / (1u64 << 53) as f64)),
@@ -202,32 +285,32 @@ impl Interp<'_, '_> {
                     }
                 }
             }
-            "CLOCK" => {
+            Bi::Clock => {
                 self.read_time = true;
                 Ok(Value::Real(self.now))
             }
-            "STR_LEN" => {
+            Bi::StrLen => {
                 let s = self.arg_str(&args[0])?;
                 Ok(Value::Int(s.chars().count() as i64))
             }
-            "STR_CAT" => {
+            Bi::StrCat => {
                 let a = self.arg_str(&args[0])?;
                 let b = self.arg_str(&args[1])?;
                 Ok(Value::Str(Rc::from(format!("{a}{b}"))))
             }
-            "VAR_UNINIT" => {
+            Bi::VarUninit => {
                 let v = self.eval_raw(&args[0])?;
                 Ok(Value::Bool(matches!(v, Value::Uninit)))
             }
-            "ARM_POS" => {
+            Bi::ArmPos => {
                 let q = self.joints_now(args, span)?;
                 Ok(Value::Pos(Box::new(self.pose_of_joints(&q, span)?)))
             }
-            "ARM_JNTP" => {
+            Bi::ArmJntp => {
                 let q = self.joints_now(args, span)?;
                 Ok(Value::Jnt(self.to_language_joints(&q)))
             }
-            "POS" => {
+            Bi::Pos => {
                 let mut n = [0.0; 6];
                 for (k, a) in args.iter().take(6).enumerate() {
                     n[k] = self.eval_num(a)?;
@@ -242,17 +325,17 @@ impl Interp<'_, '_> {
                     cnfg,
                 })))
             }
-            "VEC" => {
+            Bi::Vec => {
                 let x = self.eval_num(&args[0])?;
                 let y = self.eval_num(&args[1])?;
                 let z = self.eval_num(&args[2])?;
                 Ok(Value::Vec3([x, y, z]))
             }
-            "POS_INV" => {
+            Bi::PosInv => {
                 let p = self.arg_pos(&args[0])?;
                 Ok(Value::Pos(Box::new(p.inverse())))
             }
-            "POS_FRAME" => {
+            Bi::PosFrame => {
                 let c = self.arg_pos(&args[0])?;
                 let x = self.arg_pos(&args[1])?;
                 let xy = self.arg_pos(&args[2])?;
@@ -264,16 +347,16 @@ impl Interp<'_, '_> {
                     .map(|p| Value::Pos(Box::new(p)))
                     .map_err(|m| rt("R3", span, m))
             }
-            "PATH_LEN" => match self.eval(&args[0])? {
+            Bi::PathLen => match self.eval(&args[0])? {
                 Value::Path(n) => Ok(Value::Int(n.len() as i64)),
                 _ => Ok(Value::Int(0)),
             },
-            "BIT_TEST" => {
+            Bi::BitTest => {
                 let v = self.eval_int(&args[0])?;
                 let k = bit(self.eval_int(&args[1])?, args[1].span)?;
                 Ok(Value::Bool((v as i32 as u32) >> k & 1 == 1))
             }
-            "BIT_SET" | "BIT_CLEAR" => {
+            Bi::BitSet | Bi::BitClear => {
                 let t = self.target(&args[0])?;
                 let cur = match self.read_target(&t, args[0].span)? {
                     Value::Int(n) => n,
@@ -290,7 +373,7 @@ impl Interp<'_, '_> {
                 self.write_target(t, Value::Int(i64::from(r as i32)), &args[0])?;
                 Ok(Value::Uninit)
             }
-            "JNT" => {
+            Bi::Jnt => {
                 let mut j = Vec::with_capacity(args.len() - 1);
                 for a in &args[1..] {
                     j.push(self.eval_num(a)?);
@@ -298,7 +381,7 @@ impl Interp<'_, '_> {
                 self.out(&args[0], Value::Jnt(j))?;
                 Ok(Value::Uninit)
             }
-            "POS_SHIFT" => {
+            Bi::PosShift => {
                 let t = self.target(&args[0])?;
                 let mut p = match self.read_target(&t, args[0].span)? {
                     Value::Pos(p) => *p,
@@ -312,7 +395,7 @@ impl Interp<'_, '_> {
                 self.write_target(t, Value::Pos(Box::new(p)), &args[0])?;
                 Ok(Value::Uninit)
             }
-            "POS_XTRT" => {
+            Bi::PosXtrt => {
                 let p = self.arg_pos(&args[0])?;
                 let parts = [p.xyz[0], p.xyz[1], p.xyz[2], p.e[0], p.e[1], p.e[2]];
                 for (k, x) in parts.iter().enumerate() {
@@ -321,7 +404,7 @@ impl Interp<'_, '_> {
                 self.out(&args[7], Value::Str(p.cnfg.clone()))?;
                 Ok(Value::Uninit)
             }
-            "POS_TO_JNTP" => {
+            Bi::PosToJntp => {
                 let p = self.arg_pos(&args[0])?;
                 let near = self
                     .arm
@@ -338,14 +421,14 @@ impl Interp<'_, '_> {
                 self.out(&args[1], Value::Jnt(j))?;
                 Ok(Value::Uninit)
             }
-            "JNTP_TO_POS" => {
+            Bi::JntpToPos => {
                 let j = self.arg_jnt(&args[0])?;
                 let q = self.to_si_joints(&j);
                 let p = self.pose_of_joints(&q, args[0].span)?;
                 self.out(&args[1], Value::Pos(Box::new(p)))?;
                 Ok(Value::Uninit)
             }
-            "NODE_APP" | "NODE_DEL" => {
+            Bi::NodeApp | Bi::NodeDel => {
                 let t = self.target(&args[0])?;
                 let Target::Place(place) = &t else {
                     return Err(rt("R9", args[0].span, "expected a PATH variable"));
@@ -389,10 +472,10 @@ impl Interp<'_, '_> {
                 self.store(&place, Value::Path(nodes), span, &args[0])?;
                 Ok(Value::Uninit)
             }
-            other => Err(rt(
+            Bi::Other => Err(rt(
                 "R9",
                 span,
-                format!("built-in {other} is not supported at run time"),
+                format!("built-in {} is not supported at run time", info.name),
             )),
         }
     }

@@ -109,6 +109,8 @@ pub(crate) struct Interp<'p, 'a> {
     ret: Option<Value>,
     /// RANDOM's state.
     rng: u64,
+    /// Each built-in's kind, by [`crate::tables::BuiltinId`].
+    builtin_kinds: Vec<builtins::Bi>,
 }
 
 /// Runs a checked program (one without errors) on `arm`.
@@ -164,6 +166,10 @@ impl<'p, 'a> Interp<'p, 'a> {
             cycle_starts: Vec::new(),
             ret: None,
             rng: opts.seed,
+            builtin_kinds: crate::tables::BUILTINS
+                .iter()
+                .map(|b| builtins::Bi::of(b.name))
+                .collect(),
         };
         it.sys = it.initial_sysvars();
         it
