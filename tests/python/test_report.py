@@ -329,3 +329,29 @@ def test_ten_minute_trajectory(browser, tmp_path):
     check_end(pg, motion.sample(0.002))
     pg.check_clean()
     pg.close()
+
+
+def test_urdf_arm_with_obj_meshes_from_pybullet_data(browser, tmp_path):
+    """A URDF arm that a package ships: pybullet_data's KUKA iiwa, whose visuals are OBJ."""
+    from oracle import require
+
+    pybullet_data = require("pybullet_data")
+    urdf = Path(pybullet_data.getDataPath()) / "kuka_iiwa" / "model.urdf"
+    robot = soave.Robot.from_urdf(str(urdf))
+    q0 = np.zeros(robot.dof)
+    prog = soave.Program(robot, q0)
+    prog.joint_to([0.8, 0.6, -0.4, -1.2, 0.5, 0.9, 0.3], fly=40)
+    prog.joint_to([-0.7, 0.9, 0.3, -0.6, -0.4, 0.5, -0.6])
+    motion = prog.plan()
+    path = motion.report(tmp_path / "iiwa.html", urdf=str(urdf))
+    pg = Page(browser, path)
+    info = pg.page.evaluate("window.soaveReport.scene()")
+    assert info["visuals"] == 8  # lbr_iiwa_link_0 .. 7
+    assert info["visualMeshes"] >= 8 and info["visualTriangles"] > 1000
+    assert not_blank(pg.canvas()) > 0.02
+    s = motion.sample(0.002)
+    i1, i2 = np.searchsorted(s["t"], [0.3 * motion.duration, 0.8 * motion.duration])
+    check_moves_apart(pg, s["t"][i1], s["t"][i2], s["tcp_position"][i1], s["tcp_position"][i2])
+    check_end(pg, s)
+    pg.check_clean()
+    pg.close()

@@ -37,11 +37,22 @@ pub fn run(a: ViewArgs) -> Result<()> {
         tip: a.tip,
         program: a.program,
     };
-    let report = soave_report::load_run_dir(&a.dir, &opts)?;
+    write_report(&a.dir, &opts, a.out)?;
+    Ok(())
+}
+
+/// Writes the report of the run folder `dir` (to `out`, default `dir/report.html`), prints
+/// where, and returns the path: `soave view`, and `soave run --report` after its files.
+pub fn write_report(
+    dir: &std::path::Path,
+    opts: &soave_report::RunDirOptions,
+    out: Option<PathBuf>,
+) -> Result<PathBuf> {
+    let report = soave_report::load_run_dir(dir, opts)?;
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
-    let out = a.out.unwrap_or_else(|| a.dir.join("report.html"));
+    let out = out.unwrap_or_else(|| dir.join("report.html"));
     report
         .write_html(&out, &soave_report::WriteOptions { progress: true })
         .with_context(|| format!("writing {}", out.display()))?;
@@ -53,5 +64,5 @@ pub fn run(a: ViewArgs) -> Result<()> {
         report.samples.len(),
         report.moves.len()
     );
-    Ok(())
+    Ok(out)
 }

@@ -66,7 +66,9 @@ pub(crate) fn render(r: &Report, opts: &WriteOptions) -> Result<String> {
         }
     }
     let want_torque = r.limits.effort.iter().any(|e| e.is_finite());
-    let total = (if want_torque { n } else { 0 } + n + 3 * d + 4 + r.robot.meshes.len()) as u64;
+    // work units: the TCP and torque passes per sample, one per channel, the blocks of the page
+    let total =
+        (if want_torque { n } else { 0 } + n + (4 * d + 4) + 3 + r.robot.meshes.len()) as u64;
     let bar = if opts.progress {
         ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())
     } else {
