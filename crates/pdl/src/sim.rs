@@ -59,8 +59,11 @@ pub const ANGULAR_ACCELERATION: f64 = 1.0;
 pub const FREE_LIMITS: [f64; 4] = [10.0, 100.0, 30.0, 300.0];
 
 /// The code of a motion setting the simulated arm cannot use (an override outside `(0, 100]`,
-/// a queue depth of 0, a negative tolerance, an orientation mode the motion layer lacks).
+/// a queue depth of 0, a negative tolerance): a bad value for a predefined variable.
 pub const CODE_SETTING: &str = "R3";
+/// The code of a setting the simulated arm does not support (`$ORNT_TYPE` EUL_WORLD and
+/// WRIST_JNT, `$FLY_TRAJ` FLY_PASS): not supported at run time.
+pub const CODE_UNSUPPORTED: &str = "R9";
 /// The code of an unreachable destination, a joint limit, a singularity or a blend that
 /// cannot be made.
 pub const CODE_UNREACHABLE: &str = "R4";
@@ -387,10 +390,16 @@ fn check_settings(s: &MoveSettings, fly: bool, kind: MoveKind) -> Result<End, Ar
             }
         }
         if matches!(s.ornt_type, OrntType::EulWorld | OrntType::WristJnt) {
-            return Err(fault_setting(
-                "$ORNT_TYPE",
-                format!("{:?}", s.ornt_type),
-                "the simulated arm interpolates RS_WORLD and RS_TRAJ only",
+            let name = if s.ornt_type == OrntType::EulWorld {
+                "EUL_WORLD"
+            } else {
+                "WRIST_JNT"
+            };
+            return Err(ArmFault::new(
+                CODE_UNSUPPORTED,
+                format!(
+                    "$ORNT_TYPE = {name} is not supported at run time: the simulated arm interpolates RS_WORLD and RS_TRAJ"
+                ),
             ));
         }
     }
@@ -412,10 +421,10 @@ fn check_settings(s: &MoveSettings, fly: bool, kind: MoveKind) -> Result<End, Ar
             Ok(End::Fly { percent: s.fly_per })
         }
         FlyType::Cart => match s.fly_traj {
-            FlyTraj::Pass => Err(fault_setting(
-                "$FLY_TRAJ",
-                "FLY_PASS",
-                "a blend through the point is not simulated (use FLY_TOL, FLY_FROM or FLY_AUTO)",
+            FlyTraj::Pass => Err(ArmFault::new(
+                CODE_UNSUPPORTED,
+                "$FLY_TRAJ = FLY_PASS is not supported at run time: a blend through the point is \
+                 not simulated (use FLY_TOL, FLY_FROM or FLY_AUTO)",
             )),
             FlyTraj::Auto => {
                 if !(s.fly_per.is_finite() && (0.0..=100.0).contains(&s.fly_per)) {

@@ -978,3 +978,66 @@ fn a_move_over_an_effort_limit_is_timed_as_the_final_plan_slows_it() {
         c.torque_use
     );
 }
+
+#[test]
+fn unsupported_settings_are_r9() {
+    let mut arm = SimArm::new(puma(), &Q1, 0.002).unwrap();
+    let p3 = soave_robot::tool_pose(&puma(), &Q3).unwrap();
+    let mut c = cmd(MoveKind::Linear, pose(p3), false, false);
+    c.settings.ornt_type = OrntType::EulWorld;
+    let e = arm.queue(0.0, &c).unwrap_err();
+    assert_eq!(e.code, "R9");
+    assert!(e.message.contains("EUL_WORLD"), "{}", e.message);
+    let mut c = cmd(MoveKind::Linear, pose(p3), true, true);
+    (c.settings.fly_type, c.settings.fly_traj) = (FlyType::Cart, FlyTraj::Pass);
+    let e = arm.queue(0.0, &c).unwrap_err();
+    assert_eq!(e.code, "R9");
+    assert!(e.message.contains("FLY_PASS"), "{}", e.message);
+}
+
+/// A MOVEFLY … ADVANCE pair in PDL2 through the interpreter: the moves overlap in the timeline,
+/// the arm never stops between them, and the output after the second MOVE comes once it has
+/// ended and settled.
+#[test]
+fn a_pdl_movefly_advance_pair_blends_through_the_interpreter() {
+    let src = "PROGRAM fly\nBEGIN\n  MOVEFLY TO {28.6, 34.4, -28.6, 11.5, 22.9, 5.7} ADVANCE\n  \
+               MOVE TO {51.6, 51.6, -51.6, 22.9, 40.1, 34.4}\n  $DOUT[1] := ON\nEND fly\n";
+    let checked = soave_pdl::check("fly.pdl", src, &soave_pdl::Options::default());
+    assert!(!checked.has_errors(), "{}", checked.render("fly.pdl", src));
+    let mut arm = arm();
+    let r = soave_pdl::run(
+        checked.program.as_ref().unwrap(),
+        &mut arm,
+        &Default::default(),
+    );
+    assert!(r.completed(), "{:?}", r.error_line("fly.pdl"));
+    let mut moves = Vec::new();
+    let mut dout = None;
+    for e in &r.timeline {
+        match e.kind {
+            soave_pdl::run::EventKind::Move { start, end, .. } => moves.push((start, end)),
+            soave_pdl::run::EventKind::Output { .. } => dout = Some(e.time),
+            _ => {}
+        }
+    }
+    assert_eq!(moves.len(), 2);
+    assert!(
+        moves[1].0 < moves[0].1 - 0.1,
+        "the second starts inside the first: {moves:?}"
+    );
+    let m = r.motion.as_ref().unwrap();
+    assert_eq!(m.blends().len(), 1);
+    for k in 1..1000 {
+        let t = moves[0].0 + 0.02 + (moves[1].1 - 0.04 - moves[0].0) * k as f64 / 1000.0;
+        assert!(speed_at(m, t) > 1e-4, "at rest at {t}");
+    }
+    let dout = dout.expect("the output event");
+    assert!(
+        dout > moves[1].1 && dout < moves[1].1 + 0.2,
+        "{dout} {moves:?}"
+    );
+    assert!(
+        close(m.duration(), dout, 1e-9),
+        "settled when the output is set"
+    );
+}
