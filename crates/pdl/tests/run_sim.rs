@@ -206,3 +206,43 @@ END pallet
     assert!(worst <= 1.0 + 1e-9, "peak velocity use {worst}");
     assert!(motion.certificate().holds(1e-9));
 }
+
+#[test]
+fn advance_moves_block_on_a_full_queue() {
+    let src = "PROGRAM queue
+BEGIN
+  MOVE TO {0, 30, -40, 0, 20, 0} ADVANCE
+  MOVE TO {10, 35, -45, 0, 25, 0} ADVANCE
+  MOVE TO {20, 40, -50, 0, 30, 0} ADVANCE
+  MOVE TO {30, 45, -55, 0, 35, 0} ADVANCE
+  MOVE TO {40, 50, -60, 0, 40, 0} ADVANCE
+  WRITE ('queued', NL)
+END queue
+";
+    let r = run("queue", src, "", RunOptions::default());
+    let m = moves(&r);
+    assert_eq!(m.len(), 5);
+    // $NUM_MB_AHEAD = 3 moves may wait behind the one running: the first four are queued at
+    // 0 s, the fifth waits until the first has finished and the second starts.
+    let waits: Vec<(u32, f64, f64)> = r
+        .timeline
+        .iter()
+        .filter_map(|e| match e.kind {
+            EventKind::Wait { start, end } => Some((e.line, start, end)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(waits.len(), 1, "{waits:?}");
+    assert_eq!((waits[0].0, waits[0].1), (7, 0.0));
+    assert!(
+        waits[0].2 >= m[0].1 - 1e-9 && waits[0].2 <= m[1].0 + 1e-9,
+        "{waits:?} {m:?}"
+    );
+    let write = r
+        .timeline
+        .iter()
+        .find(|e| matches!(e.kind, EventKind::Write { .. }))
+        .unwrap();
+    assert!((write.time - waits[0].2).abs() < 1e-12);
+    assert!(r.end_time >= m[4].1);
+}

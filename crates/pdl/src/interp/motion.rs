@@ -425,7 +425,18 @@ impl Interp<'_, '_> {
             self.attach(n, q.start, q.end);
         }
         if q.resume_at.is_finite() {
+            let queued_at = self.now;
             self.advance_to(q.resume_at)?;
+            if cmd.advance && q.resume_at > queued_at {
+                // An ADVANCE move that had to wait: the queue was full ($NUM_MB_AHEAD).
+                self.event_at(
+                    queued_at,
+                    EventKind::Wait {
+                        start: queued_at,
+                        end: self.now,
+                    },
+                );
+            }
         }
         Ok(())
     }
