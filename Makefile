@@ -15,12 +15,16 @@ FUZZ_EXAMPLES ?= 100000
 
 .PHONY: run test fuzz-rust test-rust test-python fuzz py-dev venv browser bench fmt clippy doc clean
 
+# The main job: the lecture's PDL2 program (examples/pezzo.pdl) with its taught positions and an
+# I/O scenario, four cycles on the default arm; the three files of the run, a plot and the HTML
+# report into $(OUT)/, and the cycle time.
+CYCLES ?= 4
+
 run:
-	$(CARGO) run --release -q -p soave-cli -- profile double-s --qi 0 --qf 1.2 --vmax 1.5 --amax 4 --jmax 30 \
-		--csv $(OUT)/profile.csv --plot $(OUT)/profile.html
-	$(CARGO) run --release -q -p soave-cli -- profile double-s --qi 0 --qf 1.2 --vmax 1.5 --amax 4 --jmax 30 \
-		--plot $(OUT)/profile.png
-	@echo "wrote $(OUT)/profile.html, $(OUT)/profile.png and $(OUT)/profile.csv"
+	$(CARGO) run --release -q -p soave-cli -- run examples/pezzo.pdl --var examples/pezzo.lsv \
+		--io examples/pezzo.toml --cycles $(CYCLES) --out $(OUT) --plot $(OUT)/pezzo.png
+	$(CARGO) run --release -q -p soave-cli -- view $(OUT) --out $(OUT)/report.html
+	@awk -F': ' '/^  "cycle_time"/ { sub(",", "", $$2); printf "cycle time %.3f s (mean of $(CYCLES) cycles, $(OUT)/summary.json)\n", $$2 }' $(OUT)/summary.json
 
 $(VENV)/.stamp: tests/requirements.txt
 	$(LOCK) sh -c 'test -x $(PY) || python3 -m venv $(VENV); $(PY) -m pip install -q --upgrade pip; $(PY) -m pip install -q -r tests/requirements.txt'

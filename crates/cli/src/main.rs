@@ -26,6 +26,7 @@ mod path;
 mod plot;
 mod profile;
 mod robot;
+mod run;
 mod view;
 
 /// Robot trajectory planning: timing laws, interpolation, paths, robot models.
@@ -48,6 +49,8 @@ enum Command {
     Profile(profile::ProfileArgs),
     /// Robot models: built-in arms and URDF/DH models, FK, IK, dynamic scaling.
     Robot(robot::RobotArgs),
+    /// Run a PDL2 program on a simulated arm: trajectory.csv, timeline.json, summary.json.
+    Run(run::RunArgs),
     /// The HTML report of a `soave run` output folder: 3D arm, timeline, plots, moves.
     View(view::ViewArgs),
 }
@@ -78,6 +81,7 @@ fn main() -> ExitCode {
         Command::Path(a) => path::run(a),
         Command::Profile(a) => profile::run(a),
         Command::Robot(a) => robot::run(a),
+        Command::Run(a) => run::run(a),
         Command::View(a) => view::run(a),
     };
     match result {
