@@ -581,6 +581,19 @@ def _pdl_check(
     source: str, file_name: str, lenient: bool, var: Optional[str], var_name: str, axes: int
 ) -> list[dict[str, Any]]:
     """Diagnostics of a program and of its variable file as dicts (see soave.pdl.Diagnostic)."""
+def _pdl_run(
+    source: str,
+    file_name: str,
+    var: Optional[str],
+    var_name: str,
+    io: Optional[str],
+    io_name: str,
+    robot: Robot,
+    period: float,
+    cycles: int,
+    lenient: bool,
+) -> tuple[dict[str, FloatArray], str, str, str, list[dict[str, Any]], Optional[dict[str, Any]]]:
+    """Checks and runs a program on the simulated robot (see soave.pdl.run)."""
 
 # The HTML report
 

@@ -7,18 +7,30 @@ as `soave check` prints them. The codes are those of docs/pdl2.md.
 
 Texts are given as `str`; a `pathlib.Path` (any `os.PathLike`) is read as a file instead. Every
 bad argument raises `soave.InvalidInputError` (a `soave.SoaveError`) naming it.
+
+`run(source, var=..., io=..., robot=..., period=..., cycles=...)` checks the program (a program
+with an error is refused, naming `source`), runs it on the simulated arm and returns a `Run`:
+the trajectory as numpy arrays, the timeline as a list of dicts (the objects of
+`timeline.json`), the summary as a dict (`summary.json`), the LUN_CRT text and the warnings. A
+runtime error does not raise: the run stops, `run.error` holds it and `summary["complete"]` is
+False, with everything computed up to it.
 """
 
 from __future__ import annotations
 
+import json
+import math
+import numbers
 import os
-from dataclasses import dataclass
-from typing import Optional, Union
+from dataclasses import dataclass, field
+from typing import Any, Optional, Union
+
+import numpy as np
 
 from . import _soave
 from ._soave import DEFAULT_ROBOT, InvalidInputError, Robot
 
-__all__ = ["Diagnostic", "check"]
+__all__ = ["Diagnostic", "Run", "check", "run"]
 
 TextOrPath = Union[str, "os.PathLike[str]"]
 
@@ -137,3 +149,86 @@ def check(
     arm = _robot(robot)
     items = _soave._pdl_check(text, shown, lenient, var_text, var_shown or "<var>", arm.dof)
     return [Diagnostic(**d) for d in items]
+
+
+@dataclass(frozen=True)
+class Run:
+    """What a run gives (see the module's docstring and docs/pdl2.md, "soave run")."""
+
+    trajectory: dict[str, np.ndarray]
+    """`time` (n,) [s], `q`, `qd`, `qdd` (n, dof) [rad, rad/s, rad/s²], `tcp_position` (n, 3)
+    [m], `tcp_quaternion` (n, 4) as w, x, y, z: the columns of trajectory.csv."""
+    timeline: list[dict[str, Any]]
+    """The events in time order: `time`, `kind`, `line` and the fields of the kind."""
+    summary: dict[str, Any]
+    """summary.json: `cycle_time`, `moves`, `robot`, `joints` (the peak use of each limit),
+    `limits_held`, `complete`, `error`, ..."""
+    output: str
+    """What the program wrote to LUN_CRT."""
+    warnings: list[Diagnostic] = field(default_factory=list)
+    """The warnings of the check (and of the variable file)."""
+    error: Optional[Diagnostic] = None
+    """The runtime error that stopped the run (R1-R8), or None."""
+
+    @property
+    def complete(self) -> bool:
+        """Whether the run completed without a runtime error."""
+        return self.error is None
+
+
+def _number(value: object, name: str, allowed: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InvalidInputError(f"invalid {name} = {value!r}: must be a number, {allowed}")
+    x = float(value)
+    if not math.isfinite(x) or x <= 0:
+        raise InvalidInputError(f"invalid {name} = {value!r}: must be {allowed}")
+    return x
+
+
+def run(
+    source: TextOrPath,
+    file_name: Optional[str] = None,
+    *,
+    var: Optional[TextOrPath] = None,
+    io: Optional[TextOrPath] = None,
+    robot: Union[str, Robot, None] = None,
+    period: float = 0.002,
+    cycles: int = 1,
+    lenient: bool = False,
+) -> Run:
+    """Checks and runs a program on the simulated arm `robot` (default: the default arm).
+
+    `var` is the variable file (the taught values), `io` the I/O scenario (TOML `[[event]]`
+    tables with `time`, `port`, `value`); both texts or paths. `period` [s] samples the
+    trajectory; `cycles` is how many times the CYCLE part of a `BEGIN CYCLE` program runs.
+    """
+    text, shown = _text(source, "source", "the program's text")
+    if file_name is not None:
+        if not isinstance(file_name, str):
+            raise InvalidInputError(
+                f"invalid file_name: must be a str, got {type(file_name).__name__}"
+            )
+        shown = file_name
+    var_text, var_shown = (None, "")
+    if var is not None:
+        var_text, var_shown = _text(var, "var", "the variable file's text")
+    io_text, io_shown = (None, "")
+    if io is not None:
+        io_text, io_shown = _text(io, "io", "the I/O scenario (TOML)")
+    period = _number(period, "period", "finite and > 0 [s]")
+    if isinstance(cycles, bool) or not isinstance(cycles, numbers.Integral) or not 1 <= cycles <= 2**32 - 1:
+        raise InvalidInputError(f"invalid cycles = {cycles!r}: must be a whole number >= 1")
+    lenient = _flag(lenient, "lenient")
+    arm = _robot(robot)
+    traj, timeline, summary, output, warnings, error = _soave._pdl_run(
+        text, shown, var_text, var_shown or "<var>", io_text, io_shown or "<io>",
+        arm, period, int(cycles), lenient,
+    )
+    return Run(
+        trajectory=traj,
+        timeline=json.loads(timeline),
+        summary=json.loads(summary),
+        output=output,
+        warnings=[Diagnostic(**d) for d in warnings],
+        error=None if error is None else Diagnostic(**error),
+    )

@@ -2,6 +2,7 @@
 
 import pathlib
 
+import numpy as np
 import pytest
 
 import soave
@@ -87,3 +88,88 @@ def test_variable_file_diagnostics_follow_the_program():
 def test_bad_arguments_raise_soave_error_naming_them(kwargs, name):
     with pytest.raises(soave.SoaveError, match=rf"^invalid {name}\b"):
         pdl.check(**kwargs)
+
+
+# --- soave.pdl.run ---------------------------------------------------------------------------
+
+SCENARIO = ROOT / "examples" / "pezzo.toml"
+
+
+def test_pezzo_runs_on_the_default_arm():
+    run = pdl.run(EXAMPLE, var=EXAMPLE.with_suffix(".lsv"), io=SCENARIO, cycles=2)
+    assert run.complete and run.error is None and run.warnings == []
+    s = run.summary
+    assert s["robot"] == "puma560" and s["complete"] is True and s["limits_held"] is True
+    assert s["cycles"] == 2 and s["moves"] == 6
+    assert s["cycle_time"] == pytest.approx(s["end_time"] / 2, abs=1e-12)
+    t = run.trajectory
+    n = len(t["time"])
+    assert n == s["samples"] and n > 1000
+    assert t["q"].shape == (n, 6) and t["qd"].shape == (n, 6) and t["qdd"].shape == (n, 6)
+    assert t["tcp_position"].shape == (n, 3) and t["tcp_quaternion"].shape == (n, 4)
+    assert t["time"][0] == 0.0 and t["time"][1] == 0.002 and t["time"][-1] == s["end_time"]
+    assert np.allclose(np.linalg.norm(t["tcp_quaternion"], axis=1), 1.0, atol=1e-12)
+    # The samples are the arm's: FK of q is the TCP.
+    robot = soave.Robot.builtin("puma560")
+    for k in (0, n // 3, n - 1):
+        assert np.allclose(robot.fk(t["q"][k])[:3, 3], t["tcp_position"][k], atol=1e-12)
+    # The timeline: the moves of the lecture's program, in time order.
+    moves = [e for e in run.timeline if e["kind"] == "move"]
+    assert [e["target"] for e in moves] == ["riposo", "trasp", "tavola", "riposo", "trasp", "scarto"]
+    times = [e["time"] for e in run.timeline]
+    assert times == sorted(times)
+    # The arm waits for the first piece ($DIN[1] at 3 s), then moves to trasp.
+    assert 3.0 <= moves[1]["start"] < 3.011
+    assert {"time": 3.0, "line": 11, "kind": "input", "port": "$DIN[1]", "value": True} in run.timeline
+    # Every joint's limit use, from the certificate, within 1.
+    for j in s["joints"]:
+        for k in ("position_use", "velocity_use", "acceleration_use", "torque_use"):
+            assert 0.0 <= j[k] <= 1.0 + 1e-9
+
+
+def test_write_text_and_a_runtime_error():
+    src = (
+        "PROGRAM w\nVAR n : INTEGER\n  home : JOINTPOS\nBEGIN\n"
+        "  FOR n := 1 TO 2 DO\n    WRITE LUN_CRT ('n = ', n, NL)\n  ENDFOR\n"
+        "  MOVE TO home\nEND w\n"
+    )
+    run = pdl.run(src, "w.pdl")
+    assert run.output == "n = 1\nn = 2\n"
+    assert not run.complete and run.summary["complete"] is False
+    e = run.error
+    assert (e.code, e.line, e.col) == ("R1", 8, 11)
+    assert str(e).startswith("w.pdl:8:11: runtime error R1: 'home' is uninitialised")
+    assert e.rendered.splitlines()[2] == "8 |   MOVE TO home"
+    assert run.summary["error"]["code"] == "R1" and run.summary["moves"] == 0
+    assert [x["kind"] for x in run.timeline] == ["write", "write"]
+    # Nothing moved: an empty trajectory with the arm's columns.
+    assert run.trajectory["q"].shape == (0, 6)
+    # With the taught joints (degrees in the file) it moves there.
+    var = "home          JNTP Arm: 1 Ax: 6 Priv\n  1: 10 2: 20 3: -30 4: 0 5: 15 6: 0\n"
+    ok = pdl.run(src, "w.pdl", var=var, robot="ur5e", period=0.01)
+    assert ok.complete and ok.summary["robot"] == "ur5e"
+    assert np.allclose(ok.trajectory["q"][-1], np.radians([10, 20, -30, 0, 15, 0]), atol=1e-12)
+    assert np.allclose(np.diff(ok.trajectory["time"][:-1]), 0.01)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"source": 3}, "source"),
+        ({"source": LECTURE}, "source"),  # the lecture's program has errors: not run
+        ({"var": "riposo POS Priv\n  X:1 Y:2\n"}, "var"),
+        ({"io": "[[event]]\ntime = -1\nport = '$DIN[1]'\nvalue = true\n"}, "io"),
+        ({"io": 5}, "io"),
+        ({"period": 0}, "period"),
+        ({"period": float("nan")}, "period"),
+        ({"period": "0.002"}, "period"),
+        ({"cycles": 0}, "cycles"),
+        ({"cycles": 1.5}, "cycles"),
+        ({"robot": "kuka"}, "robot"),
+        ({"lenient": "yes"}, "lenient"),
+    ],
+)
+def test_run_refuses_bad_arguments_naming_them(kwargs, name):
+    args = {"source": EXAMPLE, "io": SCENARIO, **kwargs}
+    with pytest.raises(soave.SoaveError, match=rf"^invalid {name}\b"):
+        pdl.run(**args)
