@@ -6,6 +6,10 @@ use soave_topp::{parameterize, JointPath, Limits, Options, Torque};
 use soave_traj::interp::{cubic_spline_multi, SplineEnds};
 use std::time::Instant;
 
+/// As the Python extension and the `soave` command allocate.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     // A fixed pseudo-random path (a linear congruential generator: no dependency).
     let mut state = 12345u64;
@@ -38,6 +42,7 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(5);
+    println!("wall time, the least of {reps} runs");
     println!("| grid | kinematic [ms] | torque [ms] | torque per interval [µs] | rounds |");
     let grids: Vec<usize> = std::env::var("GRIDS")
         .ok()
@@ -52,6 +57,9 @@ fn main() {
         let mut rounds = 0;
         for _ in 0..reps {
             for (k, lim) in [&kin, &dyn_].into_iter().enumerate() {
+                if k == 0 && std::env::var("ONLY_TORQUE").is_ok() {
+                    continue;
+                }
                 let t0 = Instant::now();
                 let p = parameterize(&path, lim, &o).unwrap();
                 best[k] = best[k].min(t0.elapsed().as_secs_f64() * 1e3);

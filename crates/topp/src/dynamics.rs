@@ -21,8 +21,8 @@
 //! The tool-point speed is `|J_v(q) q'| ṡ`, a bound on `x` per grid point.
 
 use crate::error::{Error, Result};
-use soave_robot::nalgebra::Matrix6xX;
-use soave_robot::{jacobian_into, rnea_with, Data, Model, Terms};
+use soave_robot::nalgebra::{Matrix6xX, Vector3};
+use soave_robot::{jacobian_into, rnea_with, Data, JointKind, Model, Terms, Transform};
 
 /// Torque limits of a robot model along the path: `lower_j ≤ τ_j ≤ upper_j` with `τ` from the
 /// model's inverse dynamics (gravity, armature, and friction when asked).
@@ -151,8 +151,9 @@ impl TcpSpeed {
 /// Work buffers for the model evaluations (allocated once per solve).
 pub(crate) struct Work {
     data: Data,
-    z: Vec<f64>,
-    c: Vec<f64>,
+    poses: Vec<Transform>,
+    /// Per joint and pass (gravity, `a`, `b`): the body force (moment, force).
+    force: Vec<[(Vector3<f64>, Vector3<f64>); 3]>,
     qd: Vec<f64>,
     qdd: Vec<f64>,
     jac: Matrix6xX<f64>,
@@ -163,8 +164,8 @@ impl Work {
         let n = model.dof();
         Self {
             data: model.data(),
-            z: vec![0.0; n],
-            c: vec![0.0; n],
+            poses: vec![Transform::identity(); n],
+            force: vec![[(Vector3::zeros(), Vector3::zeros()); 3]; n],
             qd: vec![0.0; n],
             qdd: vec![0.0; n],
             jac: Matrix6xX::zeros(n),
@@ -172,9 +173,13 @@ impl Work {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-/// The torque decomposition at one point: `a`, `b`, `c` into the slices, from `q`, `q'`, `q''`.
-pub(crate) fn decompose(
+/// The torque decomposition at one point (`a`, `b`, `c` into the slices, from `q`, `q'`,
+/// `q''`) in one sweep: the three Newton–Euler passes (gravity alone; `q̈ = q'`; `q̇ = q'`
+/// with `q̈ = q''`, both without gravity) share the joint transforms, which cost most of an
+/// RNEA. The same recursion as soave-robot's RNEA (rigid bodies and armature), so the same
+/// numbers up to rounding (a unit test compares them).
+#[allow(clippy::too_many_arguments, clippy::many_single_char_names)]
+pub(crate) fn decompose_fused(
     model: &Model,
     w: &mut Work,
     q: &[f64],
@@ -184,31 +189,83 @@ pub(crate) fn decompose(
     b: &mut [f64],
     c: &mut [f64],
 ) {
-    let rigid = Terms {
-        gravity: true,
-        friction: false,
-        armature: true,
-    };
-    // The inputs are finite (checked path, finite coefficients), so these calls cannot fail;
-    // a failure would leave the outputs as they are, and the certificate evaluates again.
-    if let Ok(t) = rnea_with(model, &mut w.data, q, &w.z, &w.z, rigid) {
-        w.c.copy_from_slice(t);
-    }
-    c.copy_from_slice(&w.c);
-    if let Ok(t) = rnea_with(model, &mut w.data, q, &w.z, d1, rigid) {
-        for j in 0..a.len() {
-            a[j] = t[j] - w.c[j];
+    let g_root = model.base().rotation.inverse() * model.gravity();
+    let z = Vector3::zeros();
+    // Per pass: angular and linear velocity and acceleration of the parent body.
+    let mut st = [(z, z, z, -g_root), (z, z, z, z), (z, z, z, z)];
+    for (i, j) in model.joints().iter().enumerate() {
+        let l = j.local(q[i]);
+        let rt = l.rotation.inverse();
+        let p = l.translation.vector;
+        let ine = &j.inertial;
+        let com = ine.com;
+        for (k, s) in st.iter_mut().enumerate() {
+            let (w_p, v_p, dw_p, dv_p) = *s;
+            let (qd, qdd) = match k {
+                0 => (0.0, 0.0),
+                1 => (0.0, d1[i]),
+                _ => (d1[i], d2[i]),
+            };
+            let mut wv = rt * w_p;
+            let mut v = rt * (v_p + w_p.cross(&p));
+            let mut dw = rt * dw_p;
+            let mut dv = rt * (dv_p + dw_p.cross(&p));
+            let s_qd = j.axis * qd;
+            match j.kind {
+                JointKind::Revolute => {
+                    wv += s_qd;
+                    dw += j.axis * qdd + wv.cross(&s_qd);
+                    dv += v.cross(&s_qd);
+                }
+                JointKind::Prismatic => {
+                    v += s_qd;
+                    dv += j.axis * qdd + wv.cross(&s_qd);
+                }
+            }
+            let lin = (v + wv.cross(&com)) * ine.mass;
+            let ang = ine.inertia * wv + com.cross(&lin);
+            let lin_a = (dv + dw.cross(&com)) * ine.mass;
+            let ang_a = ine.inertia * dw + com.cross(&lin_a);
+            w.force[i][k] = (
+                ang_a + wv.cross(&ang) + v.cross(&lin),
+                lin_a + wv.cross(&lin),
+            );
+            *s = (wv, v, dw, dv);
         }
+        w.poses[i] = l;
     }
-    if let Ok(t) = rnea_with(model, &mut w.data, q, d1, d2, rigid) {
-        for j in 0..b.len() {
-            b[j] = t[j] - w.c[j];
+    for i in (0..model.dof()).rev() {
+        let j = &model.joints()[i];
+        for k in 0..3 {
+            let (fm, fl) = w.force[i][k];
+            let mut tau = match j.kind {
+                JointKind::Revolute => j.axis.dot(&fm),
+                JointKind::Prismatic => j.axis.dot(&fl),
+            };
+            match k {
+                0 => c[i] = tau,
+                1 => {
+                    tau += j.armature * d1[i];
+                    a[i] = tau;
+                }
+                _ => {
+                    tau += j.armature * d2[i];
+                    b[i] = tau;
+                }
+            }
+            if i > 0 {
+                let l = &w.poses[i];
+                let fl_p = l.rotation * fl;
+                let fm_p = l.rotation * fm + l.translation.vector.cross(&fl_p);
+                w.force[i - 1][k].0 += fm_p;
+                w.force[i - 1][k].1 += fl_p;
+            }
         }
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 /// The exact torques at `(q, q' ṡ, q' u + q'' ṡ²)` into `out` (every term the limit has).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn torque_at(
     t: &Torque,
     w: &mut Work,
@@ -241,4 +298,82 @@ pub(crate) fn tcp_gain(model: &Model, w: &mut Work, q: &[f64], d1: &[f64]) -> f6
         }
     }
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The torque decomposition by three calls of soave-robot's RNEA (the reference).
+    #[allow(clippy::too_many_arguments)]
+    fn decompose(
+        model: &Model,
+        w: &mut Work,
+        q: &[f64],
+        d1: &[f64],
+        d2: &[f64],
+        a: &mut [f64],
+        b: &mut [f64],
+        c: &mut [f64],
+    ) {
+        let z = vec![0.0; q.len()];
+        let mut cz = vec![0.0; q.len()];
+        let rigid = Terms {
+            gravity: true,
+            friction: false,
+            armature: true,
+        };
+        if let Ok(t) = rnea_with(model, &mut w.data, q, &z, &z, rigid) {
+            cz.copy_from_slice(t);
+        }
+        c.copy_from_slice(&cz);
+        if let Ok(t) = rnea_with(model, &mut w.data, q, &z, d1, rigid) {
+            for j in 0..a.len() {
+                a[j] = t[j] - cz[j];
+            }
+        }
+        if let Ok(t) = rnea_with(model, &mut w.data, q, d1, d2, rigid) {
+            for j in 0..b.len() {
+                b[j] = t[j] - cz[j];
+            }
+        }
+    }
+
+    /// The fused sweep against three calls of soave-robot's RNEA, on the built-in arms.
+    #[test]
+    fn the_fused_decomposition_matches_three_rnea_calls() {
+        let mut state = 3u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for name in ["puma560", "ur5e"] {
+            let m = soave_robot::builtin(name).unwrap();
+            let n = m.dof();
+            let mut w = Work::new(&m);
+            for _ in 0..200 {
+                let q: Vec<f64> = (0..n).map(|_| 3.0 * rnd()).collect();
+                let d1: Vec<f64> = (0..n).map(|_| 2.0 * rnd()).collect();
+                let d2: Vec<f64> = (0..n).map(|_| 5.0 * rnd()).collect();
+                let mut r = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+                let mut f = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+                {
+                    let [a, b, c] = &mut r;
+                    decompose(&m, &mut w, &q, &d1, &d2, a, b, c);
+                }
+                {
+                    let [a, b, c] = &mut f;
+                    decompose_fused(&m, &mut w, &q, &d1, &d2, a, b, c);
+                }
+                for k in 0..3 {
+                    for j in 0..n {
+                        let tol = 1e-10 * (1.0 + r[k][j].abs());
+                        assert!((r[k][j] - f[k][j]).abs() <= tol, "{name} {k} {j}");
+                    }
+                }
+            }
+        }
+    }
 }

@@ -60,6 +60,8 @@ const MAX_ROUNDS: usize = 60;
 /// and changes by less than `SAMPLE_STEP` of it across, are not sampled inside.
 const SAMPLE_BELOW: f64 = 0.8;
 const SAMPLE_STEP: f64 = 0.1;
+/// Samples of the model per interval for its certificate, the ends included.
+const SAMPLES: usize = 3;
 
 /// Per-joint velocity and acceleration limits; the lower ones are negative (asymmetric limits
 /// allowed), an infinite limit is no limit. Torque limits and a tool-speed limit are optional.
@@ -634,6 +636,9 @@ struct Pre {
     order: usize,
     /// The first place where gravity alone is outside a torque limit: (joint, s, c, limit).
     gravity: Option<(usize, f64, f64, f64)>,
+    /// Per end: the cap on `x` by the velocity and tool-speed limits (unscaled), and its limit.
+    cap: Vec<f64>,
+    cap_tag: Vec<Option<Constraint>>,
 }
 
 impl Pre {
@@ -661,6 +666,8 @@ fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
         local: vec![0.0; m * n * order],
         order,
         gravity: None,
+        cap: Vec::new(),
+        cap_tag: Vec::new(),
         s,
     };
     let mut q = vec![0.0; 2 * m * n];
@@ -710,7 +717,7 @@ fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
                     pre.tc[e * n + j] = pre.tc[p + j];
                 }
             } else {
-                dynamics::decompose(
+                dynamics::decompose_fused(
                     &t.model,
                     &mut w,
                     &q[r.clone()],
@@ -750,6 +757,44 @@ fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
             pre.gain[e] = dynamics::tcp_gain(&t.model, &mut w, &q[r.clone()], &pre.d1[r]);
         }
     }
+    pre.cap = vec![f64::INFINITY; 2 * m];
+    pre.cap_tag = vec![None; 2 * m];
+    for e in 0..2 * m {
+        for j in 0..n {
+            let d1 = pre.d1[e * n + j];
+            if d1 != 0.0 {
+                let upper = d1 > 0.0;
+                let v = if upper {
+                    lim.velocity_upper[j]
+                } else {
+                    -lim.velocity_lower[j]
+                };
+                let c = (v / d1).powi(2);
+                if c < pre.cap[e] {
+                    pre.cap[e] = c;
+                    pre.cap_tag[e] = Some(Constraint {
+                        kind: Kind::Velocity,
+                        joint: j,
+                        upper,
+                    });
+                }
+            }
+        }
+        if let Some(t) = &lim.tcp_speed {
+            let g = pre.gain[e];
+            if g > 0.0 {
+                let c = (t.speed / g).powi(2);
+                if c < pre.cap[e] {
+                    pre.cap[e] = c;
+                    pre.cap_tag[e] = Some(Constraint {
+                        kind: Kind::TcpSpeed,
+                        joint: 0,
+                        upper: true,
+                    });
+                }
+            }
+        }
+    }
     pre
 }
 
@@ -779,45 +824,9 @@ fn emit(
 ) {
     let n = pre.n;
     let dl = pre.s[i + 1] - pre.s[i];
-    let mut cap = [f64::INFINITY; 2];
-    let mut tag: [Option<Constraint>; 2] = [None; 2];
-    for k in 0..2 {
-        let e = 2 * i + k;
-        for j in 0..n {
-            let d1 = pre.d1[e * n + j];
-            if d1 != 0.0 {
-                let upper = d1 > 0.0;
-                let v = if upper {
-                    lim.velocity_upper[j]
-                } else {
-                    -lim.velocity_lower[j]
-                } * sc;
-                let c = (v / d1).powi(2);
-                if c < cap[k] {
-                    cap[k] = c;
-                    tag[k] = Some(Constraint {
-                        kind: Kind::Velocity,
-                        joint: j,
-                        upper,
-                    });
-                }
-            }
-        }
-        if let Some(t) = &lim.tcp_speed {
-            let g = pre.gain[e];
-            if g > 0.0 {
-                let c = (t.speed * sc / g).powi(2);
-                if c < cap[k] {
-                    cap[k] = c;
-                    tag[k] = Some(Constraint {
-                        kind: Kind::TcpSpeed,
-                        joint: 0,
-                        upper: true,
-                    });
-                }
-            }
-        }
-    }
+    // The caps scale with the square of the limits' scale; the binding joint does not move.
+    let cap = [pre.cap[2 * i] * sc * sc, pre.cap[2 * i + 1] * sc * sc];
+    let tag = [pre.cap_tag[2 * i], pre.cap_tag[2 * i + 1]];
     // A row `au u + by y ≤ c` on the end's own `y = x_i + 2 Δ k u`, as a half-plane in (u, x_i).
     let mut push = |k: usize, au: f64, by: f64, c: f64, tag: Constraint| {
         let a = au + 2.0 * dl * k as f64 * by;
@@ -1429,7 +1438,7 @@ struct Sampled {
     d1: Vec<f64>,
     d2: Vec<f64>,
     tau: Vec<f64>,
-    /// `vals[j * 5 + k]`: joint `j` at σ = k Δ / 4.
+    /// `vals[j * S + k]`: joint `j` at σ = k Δ / (S - 1), `S = SAMPLES`.
     vals: Vec<f64>,
 }
 
@@ -1440,21 +1449,21 @@ impl Sampled {
             d1: vec![0.0; n],
             d2: vec![0.0; n],
             tau: vec![0.0; n],
-            vals: vec![0.0; 5 * n],
+            vals: vec![0.0; SAMPLES * n],
         }
     }
 }
 
-/// Lowest and highest value of five equally spaced samples, widened by the largest second
+/// Lowest and highest value of `SAMPLES` equally spaced samples, widened by the largest second
 /// difference over 4 (a function with that curvature deviates from its samples by an eighth of
 /// it; twice that for safety).
-fn bounds5(v: &[f64]) -> (f64, f64) {
+fn bounds(v: &[f64]) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut d = 0.0f64;
-    for k in 0..5 {
+    for k in 0..SAMPLES {
         lo = lo.min(v[k]);
         hi = hi.max(v[k]);
-        if (1..4).contains(&k) {
+        if (1..SAMPLES - 1).contains(&k) {
             d = d.max((v[k - 1] - 2.0 * v[k] + v[k + 1]).abs());
         }
     }
@@ -1495,8 +1504,8 @@ fn certify_torque(
             torque_end(pre, 2 * i, j, u, x0),
             torque_end(pre, 2 * i + 1, j, u, x1),
         );
-        sm.vals[j * 5] = a;
-        sm.vals[j * 5 + 4] = b;
+        sm.vals[j * SAMPLES] = a;
+        sm.vals[j * SAMPLES + SAMPLES - 1] = b;
         let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
         let ratio = |v: f64| ((v + fu) / t.upper[j]).max((v + fl) / t.lower[j]);
         let span = t.upper[j].min(-t.lower[j]);
@@ -1505,8 +1514,8 @@ fn certify_torque(
         }
     }
     if inside {
-        for k in 1..4 {
-            let sig = dl * k as f64 / 4.0;
+        for k in 1..SAMPLES - 1 {
+            let sig = dl * k as f64 / (SAMPLES - 1) as f64;
             path.eval_in_piece(
                 pre.piece[i],
                 pre.s[i] + sig,
@@ -1523,17 +1532,18 @@ fn certify_torque(
                 } else {
                     0.0
                 };
-                sm.vals[j * 5 + k] = sm.tau[j] - coul;
+                sm.vals[j * SAMPLES + k] = sm.tau[j] - coul;
             }
         }
     }
     let mut worst = 0.0f64;
     for j in 0..n {
-        let v = &sm.vals[j * 5..j * 5 + 5];
+        let v = &sm.vals[j * SAMPLES..(j + 1) * SAMPLES];
         let (l, h) = if inside {
-            bounds5(v)
+            bounds(v)
         } else {
-            (v[0].min(v[4]), v[0].max(v[4]))
+            let last = v[SAMPLES - 1];
+            (v[0].min(last), v[0].max(last))
         };
         let (l, h) = (l + pre.tfl[i * n + j], h + pre.tfu[i * n + j]);
         lo[j] = lo[j].min(l);
@@ -1551,12 +1561,22 @@ fn signs_on(pre: &Pre, i: usize, j: usize, roots: &mut Vec<f64>) -> (bool, bool)
     let o = pre.order;
     let dl = pre.s[i + 1] - pre.s[i];
     let p = &pre.local[(i * pre.n + j) * o..(i * pre.n + j + 1) * o];
-    let d1: Vec<f64> = (1..o).map(|k| k as f64 * p[k]).collect();
-    let d2: Vec<f64> = (1..d1.len()).map(|k| k as f64 * d1[k]).collect();
-    roots_into(&d2, dl, roots);
+    let d1 = |s: f64| (1..o).rev().fold(0.0, |acc, k| acc * s + k as f64 * p[k]);
+    // Roots of q''(σ) = Σ k (k - 1) p_k σ^(k-2): closed form up to cubics, else the general
+    // root finder (which allocates; paths above cubic order only).
+    let mut c = [0.0f64; 3];
+    if o <= 5 {
+        for k in 2..o {
+            c[k - 2] = (k * (k - 1)) as f64 * p[k];
+        }
+        roots_into(&c[..o.saturating_sub(2).max(1)], dl, roots);
+    } else {
+        let d2: Vec<f64> = (2..o).map(|k| (k * (k - 1)) as f64 * p[k]).collect();
+        roots_into(&d2, dl, roots);
+    }
     let (mut pos, mut neg) = (false, false);
     for s in [0.0, dl].iter().chain(roots.iter()) {
-        let v = poly_eval(&d1, *s);
+        let v = d1(*s);
         pos |= v > 0.0;
         neg |= v < 0.0;
     }
@@ -1597,10 +1617,10 @@ fn certify_tcp(
         pre.gain[2 * i + 1] * x1.sqrt(),
     );
     sm.vals[0] = a;
-    sm.vals[4] = b;
+    sm.vals[SAMPLES - 1] = b;
     let (l, h) = if a.max(b) > SAMPLE_BELOW * t.speed || (a - b).abs() > SAMPLE_STEP * t.speed {
-        for k in 1..4 {
-            let sig = dl * k as f64 / 4.0;
+        for k in 1..SAMPLES - 1 {
+            let sig = dl * k as f64 / (SAMPLES - 1) as f64;
             path.eval_in_piece(
                 pre.piece[i],
                 pre.s[i] + sig,
@@ -1611,7 +1631,7 @@ fn certify_tcp(
             let sd = (x0 + 2.0 * u * sig).max(0.0).sqrt();
             sm.vals[k] = dynamics::tcp_gain(&t.model, w, &sm.q, &sm.d1) * sd;
         }
-        bounds5(&sm.vals[..5])
+        bounds(&sm.vals[..SAMPLES])
     } else {
         (a.min(b), a.max(b))
     };
