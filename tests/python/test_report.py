@@ -355,3 +355,23 @@ def test_urdf_arm_with_obj_meshes_from_pybullet_data(browser, tmp_path):
     check_end(pg, s)
     pg.check_clean()
     pg.close()
+
+
+def test_bad_input_is_refused_by_name(tmp_path):
+    """No browser needed: what view and Motion.report refuse, and how they say it."""
+    motion = ten_move_program()
+    with pytest.raises(soave.InvalidInputError, match="^invalid what: a int"):
+        soave.view(3)
+    with pytest.raises(soave.InvalidInputError, match="^invalid robot: only for a soave run folder"):
+        soave.view(motion, tmp_path / "r.html", robot="ur5e")
+    with pytest.raises(soave.InvalidInputError, match="^invalid period: a folder's samples"):
+        soave.view(tmp_path, period=0.01)
+    with pytest.raises(soave.InvalidInputError, match="^invalid file .*summary.json"):
+        soave.view(tmp_path)
+    with pytest.raises(soave.InvalidInputError, match="period"):
+        motion.report(tmp_path / "r.html", period=-1.0)
+    # a URDF that is not the motion's robot
+    urdf = DATA / "meshed_arm" / "arm.urdf"
+    with pytest.raises(soave.InvalidInputError, match="^invalid urdf: .*has no movable joint"):
+        motion.report(tmp_path / "r.html", urdf=urdf)
+    assert not (tmp_path / "r.html").exists()

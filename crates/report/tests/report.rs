@@ -134,3 +134,43 @@ fn run_folder_is_read_back() {
         .to_string();
     assert!(e.contains("kr16") && e.contains("URDF"), "{e}");
 }
+
+#[test]
+fn urdf_visuals_ride_on_their_bodies_and_missing_meshes_are_named() {
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/python/data/meshed_arm");
+    let text = std::fs::read_to_string(dir.join("arm.urdf")).unwrap();
+    let model = soave_robot::Model::from_urdf_str(&text, None).unwrap();
+    assert_eq!(model.dof(), 3);
+    let (d, notes) = soave_report::RobotDrawing::from_urdf(&model, &text, Some(&dir)).unwrap();
+    assert!(notes.is_empty(), "{notes:?}");
+    // base (root), shoulder (joint 0), upper arm (1), forearm (2), tool (fixed below 2)
+    let mut bodies: Vec<i64> = d.visuals.iter().map(|v| v.body).collect();
+    bodies.sort_unstable();
+    assert_eq!(bodies, [-1, 0, 1, 2, 2]);
+    // package://meshed_arm/meshes/upper_arm.stl and meshes/forearm.dae, both found
+    assert_eq!(d.meshes.len(), 2);
+    assert_eq!(d.meshes[0].bytes.len(), 84 + 12 * 50);
+    assert!(String::from_utf8_lossy(&d.meshes[1].bytes).contains("<COLLADA"));
+    // the tool box sits 0.25 m along z of the forearm's frame; the base cylinder 0.05 m up
+    let tool = d
+        .visuals
+        .iter()
+        .find(|v| matches!(v.geometry, soave_report::Geometry::Box { .. }))
+        .unwrap();
+    assert!((tool.origin[2] - 0.25).abs() < 1e-12 && tool.origin[0].abs() < 1e-12);
+    let base = d.visuals.iter().find(|v| v.body == -1).unwrap();
+    assert!((base.origin[2] - 0.05).abs() < 1e-12);
+    assert_eq!(base.color, Some([0.6, 0.62, 0.66, 1.0]));
+
+    // a mesh that is not there: a note naming it, and the body drawn from the kinematics
+    let moved = text.replace("meshes/forearm.dae", "meshes/nothere.dae");
+    let (d, notes) = soave_report::RobotDrawing::from_urdf(&model, &moved, Some(&dir)).unwrap();
+    assert_eq!(d.visuals.len(), 4);
+    assert_eq!(notes.len(), 1);
+    assert!(
+        notes[0].contains("nothere.dae") && notes[0].contains("not found"),
+        "{}",
+        notes[0]
+    );
+}
