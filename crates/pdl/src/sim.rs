@@ -51,11 +51,11 @@ pub const LINEAR_ACCELERATION: f64 = 0.2;
 /// [`LINEAR_ACCELERATION`]).
 pub const ANGULAR_ACCELERATION: f64 = 1.0;
 
-/// The Cartesian limits that `$SPD_OPT` leaves free (SPD_LIN frees the rotation, SPD_ROT the
-/// translation, SPD_JNT both): high enough never to bind on an arm, so that the other limit,
-/// or the joints' limits through the motion layer's uniform slowdown, set the duration.
-/// Linear speed [m/s], linear acceleration [m/s²], angular speed [rad/s], angular
-/// acceleration [rad/s²].
+/// The Cartesian limits that `$SPD_OPT` leaves free, high enough never to bind on an arm:
+/// linear speed [m/s], linear acceleration [m/s²], angular speed [rad/s], angular acceleration
+/// [rad/s²]. SPD_LIN frees the rotational speed and SPD_ROT the linear speed (the accelerations
+/// stay, so that the freed part still has ramps the joints can follow); SPD_JNT frees all four,
+/// and the joints' limits set the duration through the motion layer's uniform slowdown.
 pub const FREE_LIMITS: [f64; 4] = [10.0, 100.0, 30.0, 300.0];
 
 /// The code of a motion setting the simulated arm cannot use (an override outside `(0, 100]`,
@@ -463,8 +463,8 @@ fn cartesian_options(s: &MoveSettings, period: f64, acc: [f64; 2]) -> CartesianO
     let rot = (s.rot_spd * k, acc[1] * ka);
     let ((v, a), (w, wa)) = match s.spd_opt {
         SpdOpt::Const => (lin, rot),
-        SpdOpt::Lin => (lin, (fw, fwa)),
-        SpdOpt::Rot => ((fv, fa), rot),
+        SpdOpt::Lin => (lin, (fw, rot.1)),
+        SpdOpt::Rot => ((fv, lin.1), rot),
         SpdOpt::Jnt => ((fv, fa), (fw, fwa)),
     };
     let mut o = CartesianOptions::new(PoseLimits {

@@ -1041,3 +1041,149 @@ fn a_pdl_movefly_advance_pair_blends_through_the_interpreter() {
         "settled when the output is set"
     );
 }
+
+const ARM6_URDF: &str = r#"<?xml version="1.0"?>
+<robot name="arm6">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/>
+  <link name="l4"/><link name="l5"/><link name="l6"/><link name="tool"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="3"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.05 0.08 0"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="100" velocity="3"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0 -0.02 0.4"/><axis xyz="0 1 0"/><limit lower="-2.8" upper="2.8" effort="50" velocity="3"/></joint>
+  <joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/>
+    <origin xyz="0.3 0.03 0.04"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="20" velocity="4"/></joint>
+  <joint name="j5" type="revolute"><parent link="l4"/><child link="l5"/>
+    <origin xyz="0.06 0 0.02"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="20" velocity="4"/></joint>
+  <joint name="j6" type="revolute"><parent link="l5"/><child link="l6"/>
+    <origin xyz="0.05 0.01 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="10" velocity="5"/></joint>
+  <joint name="flange" type="fixed"><parent link="l6"/><child link="tool"/><origin xyz="0.08 0 0"/></joint>
+</robot>"#;
+
+#[test]
+fn a_urdf_arm_without_a_closed_form_solver() {
+    let m = Arc::new(Model::from_urdf_str(ARM6_URDF, None).unwrap());
+    let q0 = [0.0, 0.5, 0.6, 0.0, 0.7, 0.0];
+    let qa = [0.3, 0.3, 0.8, 0.2, 0.5, -0.2];
+    let qb = [-0.2, 0.6, 0.4, -0.1, 0.9, 0.3];
+    let mut arm = SimArm::new(Arc::clone(&m), &q0, 0.002).unwrap();
+    assert_eq!(arm.name(), "arm6");
+    // JOINT TO a POSITION by the numeric solver, nearest the current joints
+    let target = soave_robot::tool_pose(&m, &qa).unwrap();
+    let a = arm
+        .queue(0.0, &cmd(MoveKind::Joint, pose(target), false, false))
+        .unwrap();
+    let qe = arm.joints_at(a.end).unwrap();
+    let got = soave_robot::tool_pose(&m, &qe).unwrap();
+    assert!((got.translation.vector - target.translation.vector).norm() < 1e-9);
+    assert!((got.rotation.matrix() - target.rotation.matrix()).norm() < 1e-9);
+    // the duration is soave-motion's joint move under the URDF's velocity limits
+    let mut p = Program::new(&m, &q0).unwrap();
+    p.joint_to(&qe, &MoveOptions::default()).unwrap();
+    assert!(close(a.end, p.plan().unwrap().moves()[0].end, 1e-12));
+    // LINEAR TO a JOINTPOS, and a configuration string is refused on this arm
+    let b = arm
+        .queue(
+            a.resume_at,
+            &cmd(MoveKind::Linear, joints(&qb), false, false),
+        )
+        .unwrap();
+    let end = arm.joints_at(b.end).unwrap();
+    assert!(
+        end.iter().zip(qb).all(|(x, y)| close(*x, y, 1e-9)),
+        "{end:?}"
+    );
+    let c = cmd(
+        MoveKind::Joint,
+        Destination::To(Target::Pose {
+            pose: target,
+            config: "S".into(),
+        }),
+        false,
+        false,
+    );
+    let e = arm.queue(b.resume_at, &c).unwrap_err();
+    assert!(e.message.contains("closed-form"), "{}", e.message);
+    let (_, cfg) = arm
+        .pose_of(
+            &qb,
+            &Transform::identity(),
+            &Transform::identity(),
+            &Transform::identity(),
+        )
+        .unwrap();
+    assert_eq!(cfg, "");
+    let rec = arm.finish().unwrap();
+    assert!(close(rec.moves[1].end, b.end, 1e-9));
+}
+
+#[test]
+fn cartesian_speeds_follow_spd_opt_and_the_override() {
+    let m = puma();
+    let p3 = soave_robot::tool_pose(&m, &Q3).unwrap();
+    let acc = [
+        soave_pdl::sim::LINEAR_ACCELERATION,
+        soave_pdl::sim::ANGULAR_ACCELERATION,
+    ];
+    let [fv, fa, fw, fwa] = soave_pdl::sim::FREE_LIMITS;
+    let expected = |v: f64, a: f64, w: f64, wa: f64, path: bool| {
+        let mut o = CartesianOptions::new(PoseLimits {
+            max_linear_velocity: v,
+            max_linear_acceleration: a,
+            max_angular_velocity: w,
+            max_angular_acceleration: wa,
+        });
+        if path {
+            o.orientation = soave_motion::cartesian::OrientationMode::PathRelative;
+        }
+        CartesianMove::linear(&m, 0, &Q1, &p3, &o)
+            .unwrap()
+            .duration()
+    };
+    let run = |spd: SpdOpt, ovr: f64, acc_ovr: f64, ornt: OrntType| {
+        let mut arm = SimArm::new(puma(), &Q1, 0.002).unwrap();
+        let mut c = cmd(MoveKind::Linear, pose(p3), false, false);
+        c.settings.spd_opt = spd;
+        c.settings.speed_override = ovr;
+        c.settings.acc_override = acc_ovr;
+        c.settings.ornt_type = ornt;
+        arm.queue(0.0, &c).unwrap().end
+    };
+    let (lin, rot) = (0.3, 1.0);
+    let cases = [
+        (
+            run(SpdOpt::Const, 50.0, 100.0, OrntType::RsWorld),
+            expected(0.5 * lin, acc[0], 0.5 * rot, acc[1], false),
+        ),
+        (
+            run(SpdOpt::Lin, 50.0, 100.0, OrntType::RsWorld),
+            expected(0.5 * lin, acc[0], fw, acc[1], false),
+        ),
+        (
+            run(SpdOpt::Rot, 100.0, 100.0, OrntType::RsWorld),
+            expected(fv, acc[0], rot, acc[1], false),
+        ),
+        (
+            run(SpdOpt::Jnt, 100.0, 100.0, OrntType::RsWorld),
+            expected(fv, fa, fw, fwa, false),
+        ),
+        (
+            run(SpdOpt::Const, 100.0, 25.0, OrntType::RsWorld),
+            expected(lin, 0.25 * acc[0], rot, 0.25 * acc[1], false),
+        ),
+        (
+            run(SpdOpt::Const, 100.0, 100.0, OrntType::RsTraj),
+            expected(lin, acc[0], rot, acc[1], true),
+        ),
+    ];
+    for (k, (got, want)) in cases.iter().enumerate() {
+        assert!(close(*got, *want, 1e-12), "case {k}: {got} vs {want}");
+    }
+    // half the override is slower, a quarter of the acceleration slower still
+    let full = run(SpdOpt::Const, 100.0, 100.0, OrntType::RsWorld);
+    assert!(
+        cases[0].0 > full && cases[4].0 > 1.5 * full,
+        "{cases:?} {full}"
+    );
+}
