@@ -246,3 +246,47 @@ END queue
     assert!((write.time - waits[0].2).abs() < 1e-12);
     assert!(r.end_time >= m[4].1);
 }
+
+#[test]
+fn kinematic_built_ins_agree_with_the_arm() {
+    let src = "PROGRAM kin
+VAR j, j2 : JOINTPOS
+VAR p, q, r : POSITION
+VAR x, y, z, e1, e2, e3 : REAL
+VAR cf : STRING[20]
+BEGIN
+  $TOOL := POS(0, 0, 50, 0, 0, 0, '')
+  j := {10, 40, -60, 5, 30, 15}
+  JNTP_TO_POS(j, p)
+  POS_TO_JNTP(p, j2)
+  WRITE (j2, NL)
+  MOVE TO j
+  q := ARM_POS
+  POS_XTRT(POS_INV(p) : q, x, y, z, e1, e2, e3, cf)
+  WRITE (ROUND(1000 * (ABS(x) + ABS(y) + ABS(z))), ' ', ROUND(1000 * (ABS(e1 + e3) + ABS(e2))), NL)
+  r := p
+  POS_SHIFT(r, VEC(0, 0, -40))
+  MOVE LINEAR TO r
+  q := ARM_POS
+  POS_XTRT(POS_INV(r) : q, x, y, z, e1, e2, e3, cf)
+  WRITE (ROUND(1000 * (ABS(x) + ABS(y) + ABS(z))), NL)
+  WRITE ($ARM_DATA[1].CAL_SYS, NL)
+END kin
+";
+    let r = run("kin", src, "", RunOptions::default());
+    let lines: Vec<&str> = r.output.lines().collect();
+    // POS_TO_JNTP(JNTP_TO_POS(j)) gives j back (the configuration string of j selects it).
+    let back: Vec<f64> = lines[0]
+        .trim_matches(|c| c == '{' || c == '}')
+        .split(", ")
+        .map(|s| s.parse().unwrap())
+        .collect();
+    for (a, b) in back.iter().zip([10.0, 40.0, -60.0, 5.0, 30.0, 15.0]) {
+        assert!((a - b).abs() < 1e-6, "{back:?}");
+    }
+    // ARM_POS after the joint move is the pose JNTP_TO_POS computed (to 1 µm, 0.001 deg).
+    assert_eq!(lines[1], "0 0");
+    // After the linear move 40 mm down (POS_SHIFT is in the base frame), ARM_POS is that pose.
+    assert_eq!(lines[2], "0");
+    assert_eq!(lines[3], "{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}");
+}
