@@ -436,9 +436,11 @@ class Program:
         config: Optional[str] = None,
         fly: Optional[float] = None,
         fly_distance: Optional[float] = None,
+        fly_cart: Optional[float] = None,
     ) -> int:
         """Linear move of the tool to a pose under the tool's limits [m/s, m/s^2, rad/s, rad/s^2];
-        orientation 'axis_angle' or 'path_relative'."""
+        orientation 'axis_angle' or 'path_relative'; fly_cart [m]: Cartesian blend into a next
+        linear move (rounded corner, TCP speed kept)."""
     def circular_to(
         self,
         via: ArrayLike,

@@ -369,3 +369,29 @@ def test_a_move_over_an_effort_limit_is_slowed_by_dynamic_scaling():
     tau = np.array([robot.rnea(q, v, a) for q, v, a in zip(d["q"], d["qd"], d["qdd"])])
     use = np.abs(tau[:, 0]).max() / 1.0
     assert 0.995 < use <= 1.0  # the smallest slow-down: the limit is used
+
+
+def test_fly_cart_keeps_the_tcp_speed_through_the_corner():
+    robot = soave.Robot.builtin("puma560")
+    q0 = np.array([0.0, 0.6, -2.4, 0.0, 0.8, 0.0])
+    start = robot.fk(q0)
+    a, b = start.copy(), start.copy()
+    a[:3, 3] += [0.0, 0.15, 0.0]
+    b[:3, 3] = a[:3, 3] + [0.0, 0.0, 0.12]
+    lim = dict(linear_speed=0.1, linear_acceleration=1.5, angular_speed=1.0, angular_acceleration=4.0)
+    p = soave.Program(robot, q0)
+    p.linear_to(a, fly_cart=0.02, **lim)
+    p.linear_to(b, **lim)
+    m = p.plan()
+    (bl,) = m.blends()
+    s = m.sample(1e-4)
+    zone = (s["t"] >= bl["start"]) & (s["t"] <= bl["end"])
+    speed = np.linalg.norm(s["tcp_twist"][zone, :3], axis=1)
+    # one speed through the corner (here below 0.1 m/s: the chain is slowed uniformly for the
+    # PUMA's joint limits)
+    assert np.ptp(speed) < 1e-9 and 0.05 < speed[0] <= 0.1 + 1e-12
+    dist = np.linalg.norm(s["tcp_position"][zone] - a[:3, 3], axis=1)
+    assert dist.max() <= 0.02 * (1 + 1e-9) and dist.max() > 0.0198
+    np.testing.assert_allclose(robot.fk(p.current), b, atol=1e-9)
+    with pytest.raises(soave.InvalidInputError, match="fly_cart"):
+        p.linear_to(b, fly=50, fly_cart=0.01, **lim)

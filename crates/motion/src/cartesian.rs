@@ -268,10 +268,105 @@ impl CartesianMove {
     ) -> Result<Self> {
         let kind = if via.is_some() { "circular" } else { "linear" };
         validate(model, start, via, target, options).map_err(|e| e.in_move(index))?;
+        Self::plan_motion(model, index, start, target, options, kind, |p| {
+            Motion::build(p, via, target, options)
+        })
+    }
+
+    /// Linear moves of the TCP from where `start` puts it through `targets` (world poses of the
+    /// model's tool frame), each corner rounded by an arc that leaves and rejoins the segments
+    /// at `zones[k]` [m] from the corner at `targets[k]` (at most half of either neighbouring
+    /// segment), timed as one path by arc length under `options` (FLY_CART: the TCP keeps its
+    /// speed through the corners; the rotational limits hold through bounds of the orientation's
+    /// derivatives along the path). Orientation about a fixed axis on each segment, blended in
+    /// the arcs (see the module's text). The move starts and ends at rest.
+    ///
+    /// # Errors
+    /// As [`CartesianMove::linear`]; [`Error::InvalidInput`] for `zones` not one shorter than
+    /// `targets`, a non-positive zone, path-relative orientation, or a corner that turns back
+    /// on itself.
+    pub fn linear_chain(
+        model: &Arc<Model>,
+        index: usize,
+        start: &[f64],
+        targets: &[Transform],
+        zones: &[f64],
+        options: &CartesianOptions,
+    ) -> Result<Self> {
+        let at = |e: Error| e.in_move(index);
+        let Some(last) = targets.last() else {
+            return Err(at(Error::invalid(
+                "targets",
+                "none",
+                "give at least one target",
+            )));
+        };
+        if zones.len() + 1 != targets.len() {
+            return Err(at(Error::invalid(
+                "zones",
+                format!("{} zones for {} targets", zones.len(), targets.len()),
+                "one zone per corner: one fewer than the targets",
+            )));
+        }
+        if let Some(z) = zones.iter().find(|z| !(z.is_finite() && **z > 0.0)) {
+            return Err(at(Error::invalid("zone", z, "must be finite and > 0 [m]")));
+        }
+        if options.orientation != OrientationMode::AxisAngle {
+            return Err(at(Error::invalid(
+                "orientation",
+                options.orientation.name(),
+                "a Cartesian fly chain turns the tool about a fixed axis per segment: use axis_angle",
+            )));
+        }
+        for t in targets {
+            validate(model, start, None, t, options).map_err(at)?;
+        }
+        Self::plan_motion(model, index, start, last, options, "linear", |p| {
+            Ok(Motion::Chain(Box::new(Chain::build(
+                p, targets, zones, options,
+            )?)))
+        })
+    }
+
+    /// The corners of a chain: (start, middle, end) of each arc, on the move's clock (the three
+    /// equal at a corner that does not turn; empty for other moves).
+    #[must_use]
+    pub fn chain_corners(&self) -> Vec<(f64, f64, f64)> {
+        let Motion::Chain(c) = &self.motion else {
+            return Vec::new();
+        };
+        let law = c.path.law();
+        let t_of = |s: f64| {
+            let (mut lo, mut hi) = (0.0, law.duration());
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if law.eval(m).position < s {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            0.5 * (lo + hi) * self.slowdown
+        };
+        c.corners()
+            .into_iter()
+            .map(|(a, m, b)| (t_of(a), t_of(m), t_of(b)))
+            .collect()
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn plan_motion(
+        model: &Arc<Model>,
+        index: usize,
+        start: &[f64],
+        target: &Transform,
+        options: &CartesianOptions,
+        kind: &'static str,
+        build: impl FnOnce(&Transform) -> soave_geom::Result<Motion>,
+    ) -> Result<Self> {
         let mut data = model.data();
         let start_pose = forward_kinematics(model, &mut data, start)?;
-        let motion = Motion::build(&start_pose, via, target, options)
-            .map_err(|e| Error::from(e).in_move(index))?;
+        let motion = build(&start_pose).map_err(|e| Error::from(e).in_move(index))?;
         let (ik_model, config) = if model.analytic_ik().is_some() {
             // the target alone first, so that an unreachable one says so plainly
             if let Err(e) = ik_all(model, target) {
@@ -963,6 +1058,8 @@ enum Motion {
     Pose(PoseTrajectory<AnyPath, AxisAnglePath>),
     /// Orientation fixed to the path (RS_TRAJ).
     PathRelative(Box<PathRelative>),
+    /// Linear moves through several targets with rounded corners (FLY_CART).
+    Chain(Box<Chain>),
 }
 
 #[derive(Debug, Clone)]
@@ -1074,6 +1171,7 @@ impl Motion {
             Motion::Rotation { orientation, .. } => orientation.duration(),
             Motion::Pose(p) => p.duration(),
             Motion::PathRelative(p) => p.path.duration(),
+            Motion::Chain(c) => c.path.duration(),
         }
     }
 
@@ -1086,6 +1184,7 @@ impl Motion {
             Motion::Rotation { orientation, .. } => [Some(orientation.law()), None],
             Motion::Pose(p) => [Some(p.position().law()), Some(p.orientation().law())],
             Motion::PathRelative(p) => [Some(p.path.law()), None],
+            Motion::Chain(c) => [Some(c.path.law()), None],
         };
         let (mut acc, mut dec) = (0.0_f64, 0.0_f64);
         for law in laws.into_iter().flatten() {
@@ -1120,6 +1219,7 @@ impl Motion {
                 law_breaks(p.orientation().law(), &mut out);
             }
             Motion::PathRelative(p) => law_breaks(p.path.law(), &mut out),
+            Motion::Chain(c) => law_breaks(c.path.law(), &mut out),
         }
         out.push(t);
         out.retain(|b| (0.0..=t).contains(b));
@@ -1169,6 +1269,7 @@ impl Motion {
                 }
             }
             Motion::PathRelative(p) => p.state(tau),
+            Motion::Chain(c) => c.state(tau),
         }
     }
 }
@@ -1198,6 +1299,232 @@ impl PathRelative {
             rotation,
             angular_velocity: (wa + wc) * sd,
             angular_acceleration: (wa + wc) * sdd + (wa * sd).cross(&wc) * sd,
+        }
+    }
+}
+
+/// Linear moves through `targets`, each corner rounded by the arc tangent to both segments that
+/// leaves and rejoins them at its zone `e` from the corner, timed as one path by arc length (so
+/// the TCP keeps its speed through the corners). Orientation: segment `k` turns from `R_k` to
+/// `R_(k+1)` about the fixed axis, `R = R_k Exp(mu_k w_k)` with `mu_k` its share of the
+/// segment's length; in the arc at corner `k + 1` both `mu_k` (to 1) and `mu_(k+1)` (from 0)
+/// move on cubic Hermite curves whose slopes match the straight parts, so that `R = R_k
+/// Exp(mu_k w_k) Exp(mu_(k+1) w_(k+1))` and the angular velocity are continuous.
+#[derive(Debug, Clone)]
+struct Chain {
+    path: TimedPath<AnyPath>,
+    /// The start's and the targets' rotations (n + 1).
+    rot: Vec<Matrix3<f64>>,
+    /// Segment k's rotation vector `theta_k a_k` in the frame `rot[k]` (n).
+    spin: Vec<Vector3<f64>>,
+    /// Segment lengths (n).
+    len: Vec<f64>,
+    /// Zones at the corners, `zone[k]` at target k (`zone[0] = zone[n] = 0`).
+    zone: Vec<f64>,
+    /// Arc length where segment k's straight part starts and ends (n).
+    straight: Vec<(f64, f64)>,
+    length: f64,
+}
+
+/// Cubic Hermite on [0, 1] from `p0` (slope `m0`) to `p1` (slope `m1`): value, first and
+/// second derivative at `x`.
+fn hermite(p0: f64, m0: f64, p1: f64, m1: f64, x: f64) -> [f64; 3] {
+    let (x2, x3) = (x * x, x * x * x);
+    [
+        p0 * (2.0 * x3 - 3.0 * x2 + 1.0)
+            + m0 * (x3 - 2.0 * x2 + x)
+            + p1 * (-2.0 * x3 + 3.0 * x2)
+            + m1 * (x3 - x2),
+        p0 * (6.0 * x2 - 6.0 * x)
+            + m0 * (3.0 * x2 - 4.0 * x + 1.0)
+            + p1 * (-6.0 * x2 + 6.0 * x)
+            + m1 * (3.0 * x2 - 2.0 * x),
+        p0 * (12.0 * x - 6.0)
+            + m0 * (6.0 * x - 4.0)
+            + p1 * (-12.0 * x + 6.0)
+            + m1 * (6.0 * x - 2.0),
+    ]
+}
+
+/// Largest |first| and |second| derivative of a Hermite cubic on [0, 1] (the first is a
+/// parabola: its ends or its vertex; the second is linear: its ends).
+fn hermite_bounds(p0: f64, m0: f64, p1: f64, m1: f64) -> (f64, f64) {
+    let at = |x: f64| hermite(p0, m0, p1, m1, x);
+    let (a0, a1) = (at(0.0), at(1.0));
+    let mut d1 = a0[1].abs().max(a1[1].abs());
+    // h'' = 0 at the vertex of h'
+    let slope = a1[2] - a0[2];
+    if slope != 0.0 {
+        let x = -a0[2] / slope;
+        if (0.0..=1.0).contains(&x) {
+            d1 = d1.max(at(x)[1].abs());
+        }
+    }
+    (d1, a0[2].abs().max(a1[2].abs()))
+}
+
+impl Chain {
+    fn build(
+        start: &Transform,
+        targets: &[Transform],
+        zones: &[f64],
+        o: &CartesianOptions,
+    ) -> soave_geom::Result<Self> {
+        let n = targets.len();
+        let mut pts = vec![start.translation.vector];
+        pts.extend(targets.iter().map(|t| t.translation.vector));
+        let mut rot = vec![*start.rotation.matrix()];
+        rot.extend(targets.iter().map(|t| *t.rotation.matrix()));
+        let len: Vec<f64> = (0..n).map(|k| (pts[k + 1] - pts[k]).norm()).collect();
+        let spin: Vec<Vector3<f64>> = (0..n)
+            .map(|k| {
+                Rotation3::from_matrix_unchecked(rot[k].transpose() * rot[k + 1]).scaled_axis()
+            })
+            .collect();
+        // the arcs, each from the three points around its corner; zones no longer than half of
+        // either neighbouring segment
+        let mut zone = vec![0.0; n + 1];
+        let mut arcs: Vec<Option<ArcPath>> = vec![None; n + 1];
+        for k in 1..n {
+            let e = zones[k - 1].min(0.5 * len[k - 1]).min(0.5 * len[k]);
+            let c = soave_geom::Composite::rounded(
+                &[pts[k - 1], pts[k], pts[k + 1]],
+                soave_geom::Rounding::Zone(e),
+            )?;
+            for p in c.pieces() {
+                if let soave_geom::Piece::Arc(a) = p {
+                    arcs[k] = Some(*a);
+                    zone[k] = e;
+                }
+            }
+        }
+        let mut pieces = Vec::new();
+        let mut straight = Vec::with_capacity(n);
+        let mut s = 0.0;
+        for k in 0..n {
+            let u = (pts[k + 1] - pts[k]) / len[k];
+            let (a, b) = (pts[k] + u * zone[k], pts[k + 1] - u * zone[k + 1]);
+            let l = len[k] - zone[k] - zone[k + 1];
+            if l > LENGTH_TOLERANCE * len[k].max(1.0) {
+                pieces.push(soave_geom::Piece::Segment(LinePath::new(a, b)?));
+            }
+            straight.push((s, s + l.max(0.0)));
+            s += l.max(0.0);
+            if let Some(arc) = arcs[k + 1] {
+                s += arc.length();
+                pieces.push(soave_geom::Piece::Arc(arc));
+            }
+        }
+        let composite = soave_geom::Composite::new(pieces)?;
+        let length = composite.length();
+        let mut chain = Chain {
+            path: TimedPath::min_time(AnyPath::Composite(composite.clone()), o.law, 1.0, 1.0)?,
+            rot,
+            spin,
+            len,
+            zone,
+            straight,
+            length,
+        };
+        // The rotational limits through bounds of |dR/ds| (rho) and |d2R/ds2| (rho2):
+        // |w| <= sdot rho, |wdot| <= sddot rho + sdot^2 rho2.
+        let (mut rho, mut rho2) = (0.0_f64, 0.0_f64);
+        for k in 0..n {
+            rho = rho.max(chain.spin[k].norm() / chain.len[k]);
+            if k + 1 < n {
+                let lf = chain.straight[k + 1].0 - chain.straight[k].1;
+                if lf > 0.0 {
+                    let (ha, hb) = chain.fillet_curves(k, lf);
+                    let (ta, tb) = (chain.spin[k].norm(), chain.spin[k + 1].norm());
+                    let (a1, a2) = hermite_bounds(ha[0], ha[1], ha[2], ha[3]);
+                    let (b1, b2) = hermite_bounds(hb[0], hb[1], hb[2], hb[3]);
+                    rho = rho.max((a1 * ta + b1 * tb) / lf);
+                    rho2 = rho2.max((a2 * ta + b2 * tb + a1 * b1 * ta * tb) / (lf * lf));
+                }
+            }
+        }
+        let l = o.limits;
+        let mut v = l.max_linear_velocity;
+        let mut a = l.max_linear_acceleration;
+        if rho > 0.0 {
+            v = v.min(l.max_angular_velocity / rho);
+            a = a.min(0.5 * l.max_angular_acceleration / rho);
+        }
+        if rho2 > 0.0 {
+            v = v.min((0.5 * l.max_angular_acceleration / rho2).sqrt());
+        }
+        chain.path = TimedPath::min_time(AnyPath::Composite(composite), o.law, v, a)?;
+        Ok(chain)
+    }
+
+    /// The Hermite data `[p0, m0, p1, m1]` (slopes per unit of the arc's fraction) of `mu_k`
+    /// and `mu_(k+1)` in the arc after segment k, of length `lf`.
+    fn fillet_curves(&self, k: usize, lf: f64) -> ([f64; 4], [f64; 4]) {
+        let (la, lb) = (self.len[k], self.len[k + 1]);
+        let e = self.zone[k + 1];
+        (
+            [(la - e) / la, lf / la, 1.0, 0.0],
+            [0.0, 0.0, e / lb, lf / lb],
+        )
+    }
+
+    /// Arc length of the middle of the arc at each corner, with the arc's ends (all three the
+    /// corner itself where it is straight).
+    fn corners(&self) -> Vec<(f64, f64, f64)> {
+        (0..self.len.len().saturating_sub(1))
+            .map(|k| {
+                let (a, b) = (self.straight[k].1, self.straight[k + 1].0);
+                (a, 0.5 * (a + b), b)
+            })
+            .collect()
+    }
+
+    #[inline]
+    fn state(&self, tau: f64) -> TcpState {
+        let st = self.path.eval(tau);
+        let (s, sd, sdd) = (st.s.position, st.s.velocity, st.s.acceleration);
+        let n = self.len.len();
+        // the segment whose straight part, or the arc after it, holds s
+        let mut k = 0;
+        while k + 1 < n && s >= self.straight[k + 1].0 {
+            k += 1;
+        }
+        let (rotation, w, wd) = if s <= self.straight[k].1 || k + 1 == n {
+            let mu = ((self.zone[k] + s - self.straight[k].0) / self.len[k]).clamp(0.0, 1.0);
+            let ws = self.rot[k] * self.spin[k] / self.len[k];
+            let r = if k + 1 == n && s >= self.length {
+                self.rot[n]
+            } else {
+                self.rot[k] * Rotation3::new(self.spin[k] * mu).into_inner()
+            };
+            (r, ws * sd, ws * sdd)
+        } else {
+            let (a, b) = (self.straight[k].1, self.straight[k + 1].0);
+            let lf = b - a;
+            let x = ((s - a) / lf).clamp(0.0, 1.0);
+            let (ha, hb) = self.fillet_curves(k, lf);
+            let ma = hermite(ha[0], ha[1], ha[2], ha[3], x);
+            let mb = hermite(hb[0], hb[1], hb[2], hb[3], x);
+            let ra = self.rot[k] * Rotation3::new(self.spin[k] * ma[0]).into_inner();
+            let r = ra * Rotation3::new(self.spin[k + 1] * mb[0]).into_inner();
+            let wa = self.rot[k] * self.spin[k];
+            let wb = ra * self.spin[k + 1];
+            // d/dt of mu: mu' sdot / lf; second: mu'' sdot^2 / lf^2 + mu' sddot / lf
+            let (da, db) = (ma[1] * sd / lf, mb[1] * sd / lf);
+            let dda = ma[2] * sd * sd / (lf * lf) + ma[1] * sdd / lf;
+            let ddb = mb[2] * sd * sd / (lf * lf) + mb[1] * sdd / lf;
+            let w = wa * da + wb * db;
+            let wd = wa * dda + wb * ddb + (wa * da).cross(&wb) * db;
+            (r, w, wd)
+        };
+        TcpState {
+            fraction: s / self.length,
+            position: st.position,
+            velocity: st.velocity,
+            acceleration: st.acceleration,
+            rotation,
+            angular_velocity: w,
+            angular_acceleration: wd,
         }
     }
 }

@@ -544,10 +544,12 @@ impl Motion {
         self.steps.iter().map(|s| s.qf.as_slice()).collect()
     }
 
-    /// Each blend's start and end on the program's clock.
+    /// Each blend's start and end on the program's clock: the joint-space overlaps, and the
+    /// rounded corners of FLY_CART chains (from the arc's start to its end).
     #[must_use]
     pub fn blends(&self) -> Vec<BlendTiming> {
-        self.overlaps
+        let mut out: Vec<BlendTiming> = self
+            .overlaps
             .iter()
             .enumerate()
             .filter(|(_, &o)| o > 0.0)
@@ -559,7 +561,20 @@ impl Motion {
                     end,
                 }
             })
-            .collect()
+            .collect();
+        for (i, st) in self.steps.iter().enumerate() {
+            if let Some((a, b)) = st.zone {
+                if b > a {
+                    out.push(BlendTiming {
+                        from: i,
+                        start: self.starts[i] + a * self.scales[i],
+                        end: self.starts[i] + b * self.scales[i],
+                    });
+                }
+            }
+        }
+        out.sort_by(|x, y| x.start.total_cmp(&y.start));
+        out
     }
 
     /// Writes the joint state at `t` (clamped to `[0, duration]`) into `out`. Allocates nothing.

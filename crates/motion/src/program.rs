@@ -69,6 +69,15 @@ pub enum End {
         /// largest distance of the tool from the corner during the blend [m]
         distance: f64,
     },
+    /// A Cartesian blend (PDL2's FLY_CART) of a linear move into the next linear move: the
+    /// corner is rounded by the arc tangent to both segments that leaves and rejoins them at
+    /// `distance` [m] from the corner (at most half of either segment), and the moves are timed
+    /// as one path, so the TCP keeps its speed through the corner. Into any other move (or with
+    /// another tool or base in force), as [`End::FlyDistance`].
+    FlyCartesian {
+        /// distance from the corner where the rounding leaves and rejoins the segments [m]
+        distance: f64,
+    },
 }
 
 impl End {
@@ -87,9 +96,15 @@ impl End {
                     "must be in 0..=100 [%]",
                 ))
             }
-            End::FlyDistance { distance } if !(distance.is_finite() && distance > 0.0) => Err(
-                Error::invalid("fly distance", distance, "must be finite and > 0 [m]"),
-            ),
+            End::FlyDistance { distance } | End::FlyCartesian { distance }
+                if !(distance.is_finite() && distance > 0.0) =>
+            {
+                Err(Error::invalid(
+                    "fly distance",
+                    distance,
+                    "must be finite and > 0 [m]",
+                ))
+            }
             _ => Ok(()),
         }
     }
@@ -198,6 +213,64 @@ pub(crate) struct Step {
     /// The arm with the `$BASE` and `$TOOL` in force for this move: its TCP is the one the
     /// move interpolates and the one [`Motion::tcp`] reports while it runs.
     pub kin: Arc<Model>,
+    /// For a linear move: its world target and options (a FLY_CART chain is rebuilt from them).
+    pub linear: Option<(Transform, CartesianOptions)>,
+    /// For a part of a FLY_CART chain: the index of the chain's first move (the moves of one
+    /// chain share one clock scaling).
+    pub group: Option<usize>,
+    /// For a part of a FLY_CART chain that rounds the corner at its end: the arc's start and
+    /// end on the part's clock (the end lies in the next part).
+    pub zone: Option<(f64, f64)>,
+}
+
+/// A time window `[t0, t1]` of a FLY_CART chain: the share of one programmed move.
+#[derive(Debug)]
+struct ChainPart {
+    chain: Arc<CartesianMove>,
+    t0: f64,
+    t1: f64,
+}
+
+impl Segment for ChainPart {
+    fn dof(&self) -> usize {
+        6
+    }
+    fn duration(&self) -> f64 {
+        self.t1 - self.t0
+    }
+    fn kind(&self) -> &'static str {
+        "linear"
+    }
+    fn eval(&self, t: f64, ws: &mut Workspace, out: &mut JointState) -> Result<()> {
+        if t.is_nan() {
+            return Err(Error::invalid("t", t, "must be a number [s]"));
+        }
+        self.chain
+            .eval((self.t0 + t).clamp(self.t0, self.t1), ws, out)
+    }
+    fn breaks(&self) -> Vec<f64> {
+        let d = self.t1 - self.t0;
+        let mut b = vec![0.0];
+        b.extend(
+            self.chain
+                .breaks()
+                .into_iter()
+                .filter(|&x| x > self.t0 && x < self.t1)
+                .map(|x| x - self.t0),
+        );
+        b.push(d);
+        b
+    }
+    fn ramps(&self) -> (f64, f64) {
+        let d = self.t1 - self.t0;
+        let (a, e) = self.chain.ramps();
+        let first = self.t0 <= 0.0;
+        let last = self.t1 >= self.chain.duration();
+        (
+            if first { a.min(d) } else { 0.0 },
+            if last { e.min(d) } else { 0.0 },
+        )
+    }
 }
 
 impl Step {
@@ -492,6 +565,9 @@ impl Program {
             qi,
             qf,
             kin: Arc::clone(&self.kin),
+            linear: None,
+            group: None,
+            zone: None,
         }));
         Ok(self.steps.len() - 1)
     }
@@ -519,9 +595,94 @@ impl Program {
         end: End,
     ) -> Result<usize> {
         let index = self.steps.len();
+        if let Some(prev) = self.steps.last() {
+            if let (End::FlyCartesian { .. }, Some(_)) = (prev.end, &prev.linear) {
+                if Arc::ptr_eq(&prev.kin, &self.kin) {
+                    return self.extend_chain(world, options, end);
+                }
+            }
+        }
         let mv = CartesianMove::linear(&self.kin, index, self.current(), world, options)
             .map_err(|e| e.in_move(index))?;
-        self.push(Box::new(mv), end)
+        self.push(Box::new(mv), end)?;
+        if let Some(step) = self.steps.last_mut().and_then(Arc::get_mut) {
+            step.linear = Some((*world, *options));
+        }
+        Ok(index)
+    }
+
+    /// Adds a linear move after a linear move that ends `FlyCartesian`: the moves since the
+    /// last one that does not become one FLY_CART chain, each move a part of it.
+    fn extend_chain(
+        &mut self,
+        world: &Transform,
+        options: &CartesianOptions,
+        end: End,
+    ) -> Result<usize> {
+        let index = self.steps.len();
+        end.validate().map_err(|e| e.in_move(index))?;
+        let g = self.steps[index - 1].group.unwrap_or(index - 1);
+        let mut targets = Vec::new();
+        let mut zones = Vec::new();
+        let mut opts = *options;
+        for st in &self.steps[g..] {
+            let (t, o) = st.linear.as_ref().expect("a chain's moves are linear");
+            targets.push(*t);
+            if let End::FlyCartesian { distance } = st.end {
+                zones.push(distance);
+            }
+            // the tightest limits of the moves
+            let (l, m) = (&mut opts.limits, &o.limits);
+            l.max_linear_velocity = l.max_linear_velocity.min(m.max_linear_velocity);
+            l.max_linear_acceleration = l.max_linear_acceleration.min(m.max_linear_acceleration);
+            l.max_angular_velocity = l.max_angular_velocity.min(m.max_angular_velocity);
+            l.max_angular_acceleration = l.max_angular_acceleration.min(m.max_angular_acceleration);
+            opts.period = opts.period.min(o.period);
+        }
+        targets.push(*world);
+        let qi = self.steps[g].qi.clone();
+        let chain = Arc::new(
+            CartesianMove::linear_chain(&self.kin, index, &qi, &targets, &zones, &opts)
+                .map_err(|e| e.in_move(index))?,
+        );
+        let corners = chain.chain_corners();
+        let mut cuts = vec![0.0];
+        cuts.extend(corners.iter().map(|c| c.1));
+        cuts.push(chain.duration());
+        let mut parts = Vec::with_capacity(targets.len());
+        let mut s = JointState::zeros(6);
+        let mut q_at = |t: f64, ws: &mut Workspace| -> Result<Vec<f64>> {
+            chain.eval(t, ws, &mut s).map_err(|e| e.in_move(index))?;
+            Ok(s.q.clone())
+        };
+        for j in 0..targets.len() {
+            let (t0, t1) = (cuts[j], cuts[j + 1]);
+            let qi = q_at(t0, &mut self.ws)?;
+            let qf = q_at(t1, &mut self.ws)?;
+            let (step_end, linear) = if g + j < index {
+                let st = &self.steps[g + j];
+                (st.end, st.linear)
+            } else {
+                (end, Some((*world, *options)))
+            };
+            parts.push(Arc::new(Step {
+                body: Body::Other(Box::new(ChainPart {
+                    chain: Arc::clone(&chain),
+                    t0,
+                    t1,
+                })),
+                end: step_end,
+                qi,
+                qf,
+                kin: Arc::clone(&self.kin),
+                linear,
+                group: Some(g),
+                zone: corners.get(j).map(|c| (c.0 - t0, c.2 - t0)),
+            }));
+        }
+        self.steps.truncate(g);
+        self.steps.extend(parts);
+        Ok(index)
     }
 
     /// Adds a move to the world pose `world` along `path`.
@@ -656,6 +817,9 @@ impl Program {
             qi: q.clone(),
             qf: q,
             kin: Arc::clone(&self.kin),
+            linear: None,
+            group: None,
+            zone: None,
         }));
         Ok(index)
     }
@@ -725,6 +889,9 @@ impl Program {
             qi,
             qf: s.q,
             kin: Arc::clone(&self.kin),
+            linear: None,
+            group: None,
+            zone: None,
         }));
         Ok(index)
     }
@@ -757,10 +924,22 @@ impl Program {
             if slow.is_empty() {
                 return Ok(motion);
             }
+            // the parts of a FLY_CART chain together, by the largest k among them
+            let mut by_group: Vec<(std::ops::Range<usize>, f64, usize)> = Vec::new();
             for (i, k, j) in slow {
-                let t: &mut (f64, Option<usize>) = &mut torque[i];
-                t.0 *= k;
-                t.1 = Some(j);
+                let g = members(&self.steps, i);
+                match by_group.iter_mut().find(|(r, _, _)| *r == g) {
+                    Some(e) if e.1 < k => (e.1, e.2) = (k, j),
+                    Some(_) => {}
+                    None => by_group.push((g, k, j)),
+                }
+            }
+            for (g, k, j) in by_group {
+                for m in g {
+                    let t: &mut (f64, Option<usize>) = &mut torque[m];
+                    t.0 *= k;
+                    t.1 = Some(j);
+                }
             }
         }
         let i = (0..n)
@@ -897,6 +1076,9 @@ impl<'a> Planner<'a> {
                 qi: step.qi.clone(),
                 qf: step.qf.clone(),
                 kin: Arc::clone(&step.kin),
+                linear: step.linear,
+                group: step.group,
+                zone: step.zone,
             };
             self.steps[k] = Arc::new(new);
         }
@@ -976,19 +1158,34 @@ impl<'a> Planner<'a> {
         .map_err(|e| e.in_move(i))
     }
 
-    /// Slows each move that alone exceeds a joint's velocity or acceleration limit.
+    /// The steps that share step `k`'s clock scaling: the parts of its FLY_CART chain, or
+    /// itself.
+    fn members(&self, k: usize) -> std::ops::Range<usize> {
+        members(&self.steps, k)
+    }
+
+    /// Slows each move that alone exceeds a joint's velocity or acceleration limit (the parts
+    /// of a FLY_CART chain together).
     fn slow_moves(&mut self) -> Result<()> {
-        for i in 0..self.steps.len() {
-            if let Body::Joint(..) = self.steps[i].body {
+        let mut i = 0;
+        while i < self.steps.len() {
+            let group = self.members(i);
+            i = group.end;
+            if let Body::Joint(..) = self.steps[group.start].body {
                 continue; // within the (overridden) limits by construction
             }
-            let d = self.steps[i].segment().duration();
-            self.step_extremes(i, 0.0, d)?;
-            let r = self.ratio(&self.ex);
+            let mut r: f64 = 1.0;
+            for k in group.clone() {
+                let d = self.steps[k].segment().duration() * self.scales[k];
+                self.step_extremes(k, 0.0, d)?;
+                r = r.max(self.ratio(&self.ex));
+            }
             if r > 1.0 + LIMIT_TOLERANCE {
                 let f = r * (1.0 + SLOW_MARGIN);
-                self.scales[i] *= f;
-                self.by_limits[i] = f;
+                for k in group {
+                    self.scales[k] *= f;
+                    self.by_limits[k] = f;
+                }
             }
         }
         Ok(())
@@ -997,7 +1194,7 @@ impl<'a> Planner<'a> {
     /// The overlap that move `i`'s ending asks for, before the limit checks.
     fn wanted_overlap(&mut self, i: usize) -> Result<f64> {
         let (a, b) = (&self.steps[i], &self.steps[i + 1]);
-        if !a.end.blends() {
+        if !a.end.blends() || (a.group.is_some() && a.group == b.group) {
             return Ok(0.0);
         }
         let (sa, sb) = (self.scales[i], self.scales[i + 1]);
@@ -1011,7 +1208,9 @@ impl<'a> Planner<'a> {
         match a.end {
             End::Fine => Ok(0.0),
             End::Fly { percent } => Ok((percent / 100.0 * decel).min(cap)),
-            End::FlyDistance { distance } => self.overlap_for_distance(i, cap, distance),
+            End::FlyDistance { distance } | End::FlyCartesian { distance } => {
+                self.overlap_for_distance(i, cap, distance)
+            }
         }
     }
 
@@ -1142,7 +1341,7 @@ impl<'a> Planner<'a> {
                         // Other segments: slow both uniformly (acceleration / r^2).
                         let r = f.sqrt();
                         self.blend_scale[i] *= r;
-                        for k in [i, i + 1] {
+                        for k in self.members(i).start..self.members(i + 1).end {
                             self.scales[k] *= r;
                             self.by_blends[k] *= r;
                         }
@@ -1164,7 +1363,7 @@ impl<'a> Planner<'a> {
                         self.replan(i + 1)?;
                         let r = self.blend_scale[i];
                         self.blend_scale[i] = 1.0;
-                        for k in [i, i + 1] {
+                        for k in self.members(i).start..self.members(i + 1).end {
                             self.scales[k] /= r;
                             self.by_blends[k] /= r;
                         }
@@ -1268,6 +1467,20 @@ impl<'a> Planner<'a> {
             total,
             slowed,
         )
+    }
+}
+
+/// The steps that share step `k`'s clock: the parts of its FLY_CART chain, or itself.
+fn members(steps: &[Arc<Step>], k: usize) -> std::ops::Range<usize> {
+    match steps[k].group {
+        Some(g) => {
+            let mut e = g;
+            while e < steps.len() && steps[e].group == Some(g) {
+                e += 1;
+            }
+            g..e
+        }
+        None => k..k + 1,
     }
 }
 

@@ -1006,7 +1006,7 @@ impl SimArm {
         match rec.end {
             End::Fine => rec.finish,
             End::Fly { percent } => rec.finish - percent / 100.0 * decel,
-            End::FlyDistance { .. } => rec.finish - decel,
+            End::FlyDistance { .. } | End::FlyCartesian { .. } => rec.finish - decel,
         }
     }
 

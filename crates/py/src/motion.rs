@@ -71,15 +71,25 @@ fn options(
 /// A 4 x 4 pose and a 6-vector twist.
 type PoseAndTwist<'py> = (Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
 
-/// How a move ends: fine, or one of the two blends.
+/// How a move ends: fine, or one of the blends.
 fn ending(fly: Option<f64>, fly_distance: Option<f64>) -> PyResult<mo::End> {
-    let end = match (fly, fly_distance) {
-        (None, None) => mo::End::Fine,
-        (Some(percent), None) => mo::End::Fly { percent },
-        (None, Some(distance)) => mo::End::FlyDistance { distance },
-        (Some(_), Some(_)) => {
+    ending3(fly, fly_distance, None)
+}
+
+/// How a linear move ends: fine, a joint-space blend, or FLY_CART (`fly_cart` [m]).
+fn ending3(
+    fly: Option<f64>,
+    fly_distance: Option<f64>,
+    fly_cart: Option<f64>,
+) -> PyResult<mo::End> {
+    let end = match (fly, fly_distance, fly_cart) {
+        (None, None, None) => mo::End::Fine,
+        (Some(percent), None, None) => mo::End::Fly { percent },
+        (None, Some(distance), None) => mo::End::FlyDistance { distance },
+        (None, None, Some(distance)) => mo::End::FlyCartesian { distance },
+        _ => {
             return Err(InvalidInputError::new_err(
-                "invalid fly and fly_distance: give at most one of them",
+                "invalid fly, fly_distance and fly_cart: give at most one of them",
             ))
         }
     };
@@ -189,9 +199,12 @@ fn path_of(period: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<mo::Path
     if let Some(d) = kwargs {
         for k in d.keys() {
             let k: String = k.extract()?;
-            if !(allowed.contains(&k.as_str())
-                || ["path", "fly", "fly_distance"].contains(&k.as_str()))
-            {
+            let common = if path == "linear" {
+                &["path", "fly", "fly_distance", "fly_cart"][..]
+            } else {
+                &["path", "fly", "fly_distance"][..]
+            };
+            if !(allowed.contains(&k.as_str()) || common.contains(&k.as_str())) {
                 return Err(InvalidInputError::new_err(format!(
                     "invalid keyword {k:?} for path = {path:?}: allowed are path, fly, fly_distance, {}",
                     allowed.join(", ")
@@ -226,7 +239,10 @@ fn path_of(period: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<mo::Path
         text("orientation")?.as_deref().unwrap_or("axis_angle"),
         text("config")?.as_deref(),
     )?;
-    Ok(mo::Path::Linear(o, ending(fly, fly_distance)?))
+    Ok(mo::Path::Linear(
+        o,
+        ending3(fly, fly_distance, num("fly_cart")?)?,
+    ))
 }
 
 /// A pose argument that may be None (keep the frame as it is).
@@ -345,8 +361,10 @@ impl PyProgram {
     /// limits: linear_speed [m/s], linear_acceleration [m/s^2], angular_speed [rad/s],
     /// angular_acceleration [rad/s^2]; law: a Part I law name (max_jerk for double_s);
     /// orientation 'axis_angle' or 'path_relative'; config: the flags the target was taught
-    /// with ('S E W'); fly (% of the deceleration) or fly_distance [m] blend into the next move.
-    #[pyo3(signature = (pose, *, linear_speed, linear_acceleration, angular_speed, angular_acceleration, law = "trapezoid", max_jerk = None, orientation = "axis_angle", config = None, fly = None, fly_distance = None))]
+    /// with ('S E W'); fly (% of the deceleration) or fly_distance [m] blend into the next move
+    /// in joint space; fly_cart [m]: a Cartesian blend into a next linear move (the corner
+    /// rounded from this distance on, the TCP speed kept; into another move as fly_distance).
+    #[pyo3(signature = (pose, *, linear_speed, linear_acceleration, angular_speed, angular_acceleration, law = "trapezoid", max_jerk = None, orientation = "axis_angle", config = None, fly = None, fly_distance = None, fly_cart = None))]
     #[allow(clippy::too_many_arguments)]
     fn linear_to(
         &mut self,
@@ -361,6 +379,7 @@ impl PyProgram {
         config: Option<&str>,
         fly: Option<f64>,
         fly_distance: Option<f64>,
+        fly_cart: Option<f64>,
     ) -> PyResult<usize> {
         let o = cartesian_options(
             self.inner.period(),
@@ -375,7 +394,7 @@ impl PyProgram {
             orientation,
             config,
         )?;
-        let end = ending(fly, fly_distance)?;
+        let end = ending3(fly, fly_distance, fly_cart)?;
         let pose = pose_of(pose)?;
         ok(self.inner.linear_to(&pose, &o, end))
     }
