@@ -37,17 +37,19 @@ pub fn run(a: ViewArgs) -> Result<()> {
         tip: a.tip,
         program: a.program,
     };
-    write_report(&a.dir, &opts, a.out)?;
+    let (_, said) = write_report(&a.dir, &opts, a.out)?;
+    println!("{said}");
     Ok(())
 }
 
-/// Writes the report of the run folder `dir` (to `out`, default `dir/report.html`), prints
-/// where, and returns the path: `soave view`, and `soave run --report` after its files.
+/// Writes the report of the run folder `dir` (to `out`, default `dir/report.html`); returns
+/// the path and a line that says what was written: `soave view`, and `soave run --report`
+/// after its files. Warnings (a mesh that cannot be read) go to standard error.
 pub fn write_report(
     dir: &std::path::Path,
     opts: &soave_report::RunDirOptions,
     out: Option<PathBuf>,
-) -> Result<PathBuf> {
+) -> Result<(PathBuf, String)> {
     let report = soave_report::load_run_dir(dir, opts)?;
     for w in &report.warnings {
         eprintln!("warning: {w}");
@@ -57,12 +59,12 @@ pub fn write_report(
         .write_html(&out, &soave_report::WriteOptions { progress: true })
         .with_context(|| format!("writing {}", out.display()))?;
     let size = std::fs::metadata(&out).map_or(0, |m| m.len());
-    println!(
+    let said = format!(
         "wrote {} ({:.1} MB: {} samples, {} moves)",
         out.display(),
         size as f64 / 1e6,
         report.samples.len(),
         report.moves.len()
     );
-    Ok(out)
+    Ok((out, said))
 }
