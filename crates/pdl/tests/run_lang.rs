@@ -251,3 +251,29 @@ fn a_million_iterations_run_fast() {
     let limit = if cfg!(debug_assertions) { 30.0 } else { 3.0 };
     assert!(dt < limit, "10^6 iterations took {dt:.3} s");
 }
+
+#[test]
+fn a_reference_to_a_deleted_path_node_reads_as_uninitialised() {
+    let src = "PROGRAM t
+TYPE nd = NODEDEF
+  k : INTEGER
+ENDNODEDEF
+VAR pth : PATH OF nd
+VAR n : INTEGER
+ROUTINE shrink(v : INTEGER)
+BEGIN
+  NODE_DEL(pth, 2)
+  n := v
+END shrink
+BEGIN
+  NODE_APP(pth, 2)
+  pth.NODE[2].k := 5
+  shrink(pth.NODE[2].k)
+END t
+";
+    let (r, _) = run(src);
+    assert_eq!(
+        err_line(&r),
+        "t.pdl:10:8: runtime error R1: 'v' is uninitialised"
+    );
+}

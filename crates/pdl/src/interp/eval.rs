@@ -456,15 +456,20 @@ impl Interp<'_, '_> {
     pub(crate) fn load(&self, p: &Place) -> Value {
         let mut v = self.root(p.root);
         for s in &p.steps {
-            v = match (s, v) {
-                (Step::Elem(k), Value::Array(a)) => &a[*k],
-                (Step::Field(k), Value::Record(f)) => &f[*k],
-                (Step::Node(k), Value::Path(n)) => &n[*k],
+            // `get`: a PATH may have lost nodes since a reference to one was taken.
+            let next = match (s, v) {
+                (Step::Elem(k), Value::Array(a)) => a.get(*k),
+                (Step::Field(k), Value::Record(f)) => f.get(*k),
+                (Step::Node(k), Value::Path(n)) => n.get(*k),
                 (Step::Axis(k), Value::Jnt(j)) => {
                     return j.get(*k).map_or(Value::Uninit, |x| Value::Real(*x))
                 }
-                _ => return Value::Uninit,
+                _ => None,
             };
+            match next {
+                Some(n) => v = n,
+                None => return Value::Uninit,
+            }
         }
         v.clone()
     }
