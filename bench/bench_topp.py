@@ -1,5 +1,9 @@
-"""soave.topp against toppra 0.6 on the same seeded 6/7-joint spline problems, in one process:
-solve time (median of 5), duration, and the largest limit excess resampled at 1 kHz."""
+"""soave.topp against toppra 0.6 on the same problems, in one process, the two calls alternating
+so that both see the same load: solve time (median of the runs, CPU time of the process and
+wall time), duration, and the largest limit excess resampled at 1 kHz.
+
+Part 1: seeded 6/7-joint spline problems with velocity and acceleration limits.
+Part 2: the PUMA 560 with velocity, acceleration and torque limits, against the grid size."""
 
 import time
 
@@ -26,31 +30,37 @@ def peer(s, way, v, a):
     return talgo.TOPPRA(cons, path, parametrizer="ParametrizeConstAccel").compute_trajectory()
 
 
-def timed(f, reps=5):
-    ts, out = [], None
+def alternate(f, g, reps):
+    """Runs f and g in turn `reps` times: their results and median (CPU, wall) times [ms]."""
+    times = {f: ([], []), g: ([], [])}
+    out = {}
     for _ in range(reps):
-        t0 = time.perf_counter()
-        out = f()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts)) * 1e3, out
+        for h in (f, g):
+            c0, w0 = time.process_time(), time.perf_counter()
+            out[h] = h()
+            times[h][0].append(time.process_time() - c0)
+            times[h][1].append(time.perf_counter() - w0)
+    med = {h: (float(np.median(c)) * 1e3, float(np.median(w)) * 1e3) for h, (c, w) in times.items()}
+    return out[f], med[f], out[g], med[g]
 
 
 def excess(qd, qdd, v, a):
     return max((np.abs(qd) / v).max(), (np.abs(qdd) / a).max()) - 1.0
 
 
-print("| seed | dof | points | soave [ms] | toppra [ms] | soave T [s] | toppra T [s] | T ratio | soave excess | toppra excess |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("Velocity and acceleration limits; times: median of 5, CPU [ms] / wall [ms]")
+print("| seed | dof | points | soave CPU / wall [ms] | toppra CPU / wall [ms] | ratio (CPU) | soave T [s] | toppra T [s] | T ratio | soave excess | toppra excess |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for seed in range(8):
     s, way, v, a = problem(seed)
-    ms_s, ours = timed(lambda: soave.topp(s, way, v, a))
-    ms_t, theirs = timed(lambda: peer(s, way, v, a))
+    ours, (c_s, w_s), theirs, (c_t, w_t) = alternate(lambda: soave.topp(s, way, v, a), lambda: peer(s, way, v, a), 5)
     t1 = np.arange(0, ours.duration, 1e-3)
     _, qd, qdd = ours.eval(t1)
     t2 = np.arange(0, theirs.duration, 1e-3)
     e_s, e_t = excess(qd, qdd, v, a), excess(theirs(t2, 1), theirs(t2, 2), v, a)
-    print(f"| {seed} | {len(v)} | {len(s)} | {ms_s:.1f} | {ms_t:.1f} | {ours.duration:.4f} | {theirs.duration:.4f} | "
-          f"{ours.duration / theirs.duration:.5f} | {max(e_s, 0):.1e} | {e_t * 100:.2f} % |")
+    print(f"| {seed} | {len(v)} | {len(s)} | {c_s:.2f} / {w_s:.2f} | {c_t:.1f} / {w_t:.1f} | {c_t / c_s:.1f} | "
+          f"{ours.duration:.4f} | {theirs.duration:.4f} | {ours.duration / theirs.duration:.5f} | "
+          f"{'none' if e_s <= 1e-9 else f'{e_s:.1e}'} | {e_t * 100:.2f} % |")
 
 
 # --- with torque limits, against the grid size ---------------------------------------------
@@ -85,16 +95,21 @@ def torque_excess(q, qd, qdd):
 
 
 print()
-print("PUMA 560, 6 joints, 8 waypoints; velocity, acceleration and torque limits (friction off on both sides)")
-print("| grid | soave [ms] | toppra [ms] | ratio | soave [µs/point] | toppra [µs/point] | soave T [s] | toppra T [s] | soave torque excess | toppra torque excess |")
+print("PUMA 560, 6 joints, 8 waypoints; velocity, acceleration and torque limits (friction off on both sides);")
+print("toppra on the same uniform grid; times: median of 9 (5 at 10000), CPU [ms] / wall [ms]")
+print("| grid | soave CPU / wall [ms] | toppra CPU / wall [ms] | ratio CPU (wall) | soave CPU [µs/point] | toppra CPU [µs/point] | soave T [s] | toppra T [s] | soave torque excess | toppra torque excess |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 for grid in (100, 300, 1000, 3000, 10000):
-    reps = 5 if grid <= 3000 else 3
-    ms_s, ours = timed(lambda: soave.topp(s_t, way_t, v_t, a_t, robot=robot, torque=tau_t, friction=False, grid=grid), reps)
-    ms_t, theirs = timed(lambda: peer_torque(grid), reps)
+    reps = 9 if grid <= 3000 else 5
+    ours, (c_s, w_s), theirs, (c_t, w_t) = alternate(
+        lambda: soave.topp(s_t, way_t, v_t, a_t, robot=robot, torque=tau_t, friction=False, grid=grid),
+        lambda: peer_torque(grid),
+        reps,
+    )
     t1 = np.arange(0, ours.duration, 1e-3)
     e_s = torque_excess(*ours.eval(t1))
     t2 = np.arange(0, theirs.duration, 1e-3)
     e_t = torque_excess(theirs(t2), theirs(t2, 1), theirs(t2, 2))
-    print(f"| {grid} | {ms_s:.2f} | {ms_t:.1f} | {ms_t / ms_s:.1f} | {1e3 * ms_s / grid:.2f} | {1e3 * ms_t / grid:.1f} | "
-          f"{ours.duration:.5f} | {theirs.duration:.5f} | {'none' if e_s <= 1e-9 else f'{e_s:.1e}'} | {max(e_t, 0) * 100:.1f} % |")
+    print(f"| {grid} | {c_s:.2f} / {w_s:.2f} | {c_t:.1f} / {w_t:.1f} | {c_t / c_s:.1f} ({w_t / w_s:.1f}) | "
+          f"{1e3 * c_s / grid:.2f} | {1e3 * c_t / grid:.1f} | {ours.duration:.5f} | {theirs.duration:.5f} | "
+          f"{'none' if e_s <= 1e-9 else f'{e_s:.1e}'} | {max(e_t, 0) * 100:.2f} % |")

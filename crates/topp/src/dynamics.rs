@@ -201,11 +201,23 @@ pub(crate) fn decompose_fused(
         let com = ine.com;
         for (k, s) in st.iter_mut().enumerate() {
             let (w_p, v_p, dw_p, dv_p) = *s;
-            let (qd, qdd) = match k {
-                0 => (0.0, 0.0),
-                1 => (0.0, d1[i]),
-                _ => (d1[i], d2[i]),
-            };
+            if k < 2 {
+                // The gravity and `a` passes have q̇ = 0: no velocity anywhere, so none of its
+                // terms (half of the work).
+                let qdd = if k == 0 { 0.0 } else { d1[i] };
+                let mut dw = rt * dw_p;
+                let mut dv = rt * (dv_p + dw_p.cross(&p));
+                match j.kind {
+                    JointKind::Revolute => dw += j.axis * qdd,
+                    JointKind::Prismatic => dv += j.axis * qdd,
+                }
+                let lin_a = (dv + dw.cross(&com)) * ine.mass;
+                let ang_a = ine.inertia * dw + com.cross(&lin_a);
+                w.force[i][k] = (ang_a, lin_a);
+                *s = (z, z, dw, dv);
+                continue;
+            }
+            let (qd, qdd) = (d1[i], d2[i]);
             let mut wv = rt * w_p;
             let mut v = rt * (v_p + w_p.cross(&p));
             let mut dw = rt * dw_p;

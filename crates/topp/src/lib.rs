@@ -364,7 +364,7 @@ fn room(r: &Rows, x: f64, left: bool) -> (f64, f64, f64) {
 fn x_range(h: &[Half], r: &mut Rows) -> Option<(f64, f64)> {
     r.clear();
     for c in h {
-        r.add(c.a, c.b, c.c);
+        r.add(c.a, c.b, f64::NEG_INFINITY, c.c);
     }
     r.range().unwrap_or_else(|()| x_range_pairs(h))
 }
@@ -378,17 +378,28 @@ impl Rows {
         self.empty = false;
     }
 
+    /// Adds `lo ≤ a u + b x ≤ hi` (either side may be infinite).
     #[inline(always)]
-    fn add(&mut self, a: f64, b: f64, c: f64) {
-        if a > 0.0 {
-            self.up.push((c / a, b / a));
-        } else if a < 0.0 {
-            self.dn.push((c / a, b / a));
-        } else if b > 0.0 {
-            self.hi = self.hi.min(c / b);
-        } else if b < 0.0 {
-            self.lo = self.lo.max(c / b);
-        } else if c < 0.0 {
+    fn add(&mut self, a: f64, b: f64, lo: f64, hi: f64) {
+        if a != 0.0 {
+            let t = 1.0 / a;
+            let pb = b * t;
+            let (top, bottom) = if a > 0.0 { (hi, lo) } else { (lo, hi) };
+            if top.is_finite() {
+                self.up.push((top * t, pb));
+            }
+            if bottom.is_finite() {
+                self.dn.push((bottom * t, pb));
+            }
+        } else if b != 0.0 {
+            let (xhi, xlo) = if b > 0.0 {
+                (hi / b, lo / b)
+            } else {
+                (lo / b, hi / b)
+            };
+            self.hi = self.hi.min(xhi);
+            self.lo = self.lo.max(xlo);
+        } else if hi < 0.0 || lo > 0.0 {
             self.empty = true;
         }
     }
@@ -805,13 +816,36 @@ type Tangent = [f64];
 /// The half-planes of interval `i` in `(u, x_i)`, limits scaled by `sc`, without `K_{i+1}`.
 fn halves(pre: &Pre, i: usize, lim: &Limits, sc: f64, y0: &Tangent, out: &mut Vec<Half>) {
     out.clear();
-    emit(pre, i, lim, sc, y0, &mut |a, b, c, tag| {
-        out.push(Half { a, b, c, tag });
-    });
+    emit(
+        pre,
+        i,
+        lim,
+        sc,
+        y0,
+        &mut |a, b, lo, hi, tags: [Option<Constraint>; 2]| {
+            if hi.is_finite() {
+                out.push(Half {
+                    a,
+                    b,
+                    c: hi,
+                    tag: tags[1],
+                });
+            }
+            if lo.is_finite() {
+                out.push(Half {
+                    a: -a,
+                    b: -b,
+                    c: -lo,
+                    tag: tags[0],
+                });
+            }
+        },
+    );
 }
 
-/// Hands each half-plane `a u + b x_i ≤ c` of interval `i` (and the limit it comes from) to
-/// `sink`: the passes consume them as they come, without storing them.
+/// Hands each constraint `lo ≤ a u + b x_i ≤ hi` of interval `i` (either side may be
+/// infinite: none), with the limits of its two sides, to `sink`: the passes consume them as
+/// they come, without storing them, and the two sides of a limit share one division.
 #[allow(clippy::too_many_lines)]
 #[inline(always)]
 fn emit(
@@ -820,97 +854,73 @@ fn emit(
     lim: &Limits,
     sc: f64,
     y0: &Tangent,
-    sink: &mut impl FnMut(f64, f64, f64, Option<Constraint>),
+    sink: &mut impl FnMut(f64, f64, f64, f64, [Option<Constraint>; 2]),
 ) {
     let n = pre.n;
     let dl = pre.s[i + 1] - pre.s[i];
+    let inf = f64::INFINITY;
     // The caps scale with the square of the limits' scale; the binding joint does not move.
     let cap = [pre.cap[2 * i] * sc * sc, pre.cap[2 * i + 1] * sc * sc];
     let tag = [pre.cap_tag[2 * i], pre.cap_tag[2 * i + 1]];
-    // A row `au u + by y ≤ c` on the end's own `y = x_i + 2 Δ k u`, as a half-plane in (u, x_i).
-    let mut push = |k: usize, au: f64, by: f64, c: f64, tag: Constraint| {
-        let a = au + 2.0 * dl * k as f64 * by;
-        sink(a, by, c, Some(tag));
+    // A row `lo ≤ au u + by y ≤ hi` on the end's own `y = x_i + 2 Δ k u`, in (u, x_i).
+    let mut band = |k: usize, au: f64, by: f64, lo: f64, hi: f64, tags| {
+        sink(au + 2.0 * dl * k as f64 * by, by, lo, hi, tags);
     };
     for j in 0..n {
         let (hi, lo) = (
             lim.acceleration_upper[j] * sc,
             lim.acceleration_lower[j] * sc,
         );
+        let tags = [
+            Some(Constraint::new(Kind::Acceleration, j, false)),
+            Some(Constraint::new(Kind::Acceleration, j, true)),
+        ];
         for k in 0..2 {
             let e = (2 * i + k) * n + j;
-            let (d1, d2) = (pre.d1[e], pre.d2[e]);
-            if hi.is_finite() {
-                push(k, d1, d2, hi, Constraint::new(Kind::Acceleration, j, true));
-            }
-            if lo.is_finite() {
-                push(
-                    k,
-                    -d1,
-                    -d2,
-                    -lo,
-                    Constraint::new(Kind::Acceleration, j, false),
-                );
-            }
+            band(k, pre.d1[e], pre.d2[e], lo, hi, tags);
         }
     }
     if let Some(t) = &lim.torque {
         for j in 0..n {
             let (hi, lo) = (t.upper[j] * sc, t.lower[j] * sc);
+            let tags = [
+                Some(Constraint::new(Kind::Torque, j, false)),
+                Some(Constraint::new(Kind::Torque, j, true)),
+            ];
             for k in 0..2 {
                 let e = (2 * i + k) * n + j;
                 let (a, b, c, w) = (pre.ta[e], pre.tb[e], pre.tc[e], pre.tv[e]);
                 let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
-                // Linear bounds of w √y: `hi_k y + hi_c` above, `lo_k y + lo_c` below.
+                if w == 0.0 || y0.is_empty() {
+                    band(k, a, b, lo - c - fl, hi - c - fu, tags);
+                    continue;
+                }
+                // Linear bounds of w √y: `up.0 y + up.1` above, `dn.0 y + dn.1` below.
                 let tangent = |y0: f64| (w / (2.0 * y0.sqrt()), 0.5 * w * y0.sqrt());
                 let chord = if cap[k].is_finite() && cap[k] > 0.0 {
                     (w / cap[k].sqrt(), 0.0)
                 } else {
                     (0.0, 0.0)
                 };
-                let (up, dn) = if w == 0.0 || y0.is_empty() {
-                    ((0.0, 0.0), (0.0, 0.0))
-                } else if w > 0.0 {
+                let (up, dn) = if w > 0.0 {
                     (tangent(y0[2 * i + k]), chord)
                 } else {
                     (chord, tangent(y0[2 * i + k]))
                 };
-                if hi.is_finite() {
-                    push(
-                        k,
-                        a,
-                        b + up.0,
-                        hi - c - up.1 - fu,
-                        Constraint::new(Kind::Torque, j, true),
-                    );
-                }
-                if lo.is_finite() {
-                    push(
-                        k,
-                        -a,
-                        -(b + dn.0),
-                        -(lo - c - dn.1 - fl),
-                        Constraint::new(Kind::Torque, j, false),
-                    );
-                }
+                band(k, a, b + up.0, -inf, hi - c - up.1 - fu, tags);
+                band(k, a, b + dn.0, lo - c - dn.1 - fl, inf, tags);
             }
         }
     }
     if cap[0].is_finite() {
-        sink(0.0, 1.0, cap[0], tag[0]);
+        sink(0.0, 1.0, -inf, cap[0], [None, tag[0]]);
     }
     if cap[1].is_finite() {
-        sink(2.0 * dl, 1.0, cap[1], tag[1]);
+        sink(2.0 * dl, 1.0, -inf, cap[1], [None, tag[1]]);
     }
-    // x ≥ 0 and the closing box.
-    for (a, b, c) in [
-        (0.0, -1.0, 0.0),
-        (0.0, 1.0, BIG),
-        (1.0, 0.0, BIG),
-        (-1.0, 0.0, BIG),
-    ] {
-        sink(a, b, c, None);
-    }
+    // 0 ≤ x ≤ BIG and the closing box on u.
+    sink(0.0, 1.0, 0.0, BIG, [None, None]);
+    sink(1.0, 0.0, -BIG, BIG, [None, None]);
 }
 
 fn describe(tags: &[Constraint]) -> String {
@@ -1041,9 +1051,10 @@ fn resolve(
         }
         let dl = pre.s[i + 1] - pre.s[i];
         rows.clear();
-        emit(pre, i, lim, sc[i], y0, &mut |a, b, c, _| rows.add(a, b, c));
-        rows.add(2.0 * dl, 1.0, khi[i + 1]);
-        rows.add(-2.0 * dl, -1.0, -klo[i + 1]);
+        emit(pre, i, lim, sc[i], y0, &mut |a, b, lo, hi, _| {
+            rows.add(a, b, lo, hi);
+        });
+        rows.add(2.0 * dl, 1.0, klo[i + 1], khi[i + 1]);
         let range = rows.range().unwrap_or_else(|()| {
             halves(pre, i, lim, sc[i], y0, h);
             h.push(Half {
@@ -1146,11 +1157,16 @@ fn resolve(
             (klo[i + 1] - xi) / (2.0 * dl),
             (khi[i + 1] - xi) / (2.0 * dl),
         );
-        emit(pre, i, lim, sc[i], y0, &mut |a, b, c, _| {
-            if a > 0.0 {
-                uhi = uhi.min((c - b * xi) / a);
-            } else if a < 0.0 {
-                ulo = ulo.max((c - b * xi) / a);
+        emit(pre, i, lim, sc[i], y0, &mut |a, b, lo, hi, _| {
+            if a != 0.0 {
+                let t = 1.0 / a;
+                let (top, bottom) = if a > 0.0 { (hi, lo) } else { (lo, hi) };
+                if top.is_finite() {
+                    uhi = uhi.min((top - b * xi) * t);
+                }
+                if bottom.is_finite() {
+                    ulo = ulo.max((bottom - b * xi) * t);
+                }
             }
         });
         let ui = if uhi >= ulo { uhi } else { ulo };
