@@ -198,3 +198,70 @@ fn chains_of_three_moves_and_fallbacks() {
         .to_string();
     assert!(e.contains("fly distance"), "{e}");
 }
+
+#[test]
+fn a_chain_slowed_for_torque_is_slowed_as_one() {
+    let puma = soave_robot::builtin("puma560").unwrap();
+    let start = soave_robot::tool_pose(&puma, &Q0).unwrap();
+    let a = moved(&start, [0.0, 0.15, 0.0], [0.0, 0.0, 0.2]);
+    let b = moved(&a, [0.0, 0.0, 0.12], [0.15, 0.0, 0.0]);
+    let plan = |m: &soave_robot::Model| {
+        let mut p = Program::new(m, &Q0).unwrap();
+        let mut o = options(0.4);
+        o.limits.max_linear_acceleration = 6.0;
+        p.linear_to(&a, &o, End::FlyCartesian { distance: 0.02 })
+            .unwrap();
+        p.linear_to(&b, &o, End::Fine).unwrap();
+        p.plan().unwrap()
+    };
+    let free = plan(&puma);
+    assert!(free.slowed().iter().all(|s| s.for_torque == 1.0));
+    // joint 2 gets gravity and friction plus half of the rest of what it needs
+    let c = free.certificate();
+    let mut data = puma.data();
+    let mut ws = Workspace::new(&puma);
+    let mut st = JointState::zeros(6);
+    let mut statics: f64 = 0.0;
+    let n = 400;
+    for k in 0..=n {
+        free.eval(
+            free.duration() * f64::from(k) / f64::from(n),
+            &mut ws,
+            &mut st,
+        )
+        .unwrap();
+        let g = soave_robot::gravity_torques(&puma, &mut data, &st.q).unwrap()[2];
+        statics = statics.max(g.abs() + puma.joints()[2].friction.coulomb_positive.abs());
+    }
+    assert!(
+        c.torque_reached[2] > statics + 0.5,
+        "{} {statics}",
+        c.torque_reached[2]
+    );
+    let mut m = puma.clone();
+    m.joints_mut()[2].limits.effort = statics + 0.5 * (c.torque_reached[2] - statics);
+    let slow = plan(&m);
+    assert!(slow.certificate().holds(1e-12));
+    let s = slow.slowed();
+    assert_eq!(s.len(), 2, "{s:?}");
+    assert_eq!(s[0].for_torque, s[1].for_torque);
+    assert!(s[0].for_torque > 1.0 && s[0].reason().contains("torque, joint 2"));
+    // still one speed through the corner, and continuous joint velocities
+    let bl = slow.blends();
+    assert_eq!(bl.len(), 1);
+    let smp = sample(&slow, 1e-4);
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for k in 0..smp.t.len() {
+        if smp.t[k] >= bl[0].start && smp.t[k] <= bl[0].end {
+            lo = lo.min(smp.v[k].norm());
+            hi = hi.max(smp.v[k].norm());
+        }
+        if k > 0 {
+            for j in 0..6 {
+                let step = (smp.qd[k][j] - smp.qd[k - 1][j]).abs();
+                assert!(step <= 1.01 * slow.certificate().peak_acceleration[j] * 1e-4 + 1e-12);
+            }
+        }
+    }
+    assert!(hi - lo < 1e-9, "{lo} .. {hi}");
+}
