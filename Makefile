@@ -54,8 +54,8 @@ test-rust:
 # The Rust fuzz targets with 10^5 cases each and fresh random cases, in release and then with
 # debug assertions on.
 fuzz-rust:
-	SOAVE_FUZZ=100000 $(CARGO) test -q --release --test fuzz_traj --test fuzz_geom -p soave-traj -p soave-geom
-	SOAVE_FUZZ=5000 $(CARGO) test -q --profile ci-debug --test fuzz_traj --test fuzz_geom -p soave-traj -p soave-geom
+	SOAVE_FUZZ=100000 $(CARGO) test -q --release --test fuzz_traj --test fuzz_geom --test fuzz_robot -p soave-traj -p soave-geom -p soave-robot
+	SOAVE_FUZZ=5000 $(CARGO) test -q --profile ci-debug --test fuzz_traj --test fuzz_geom --test fuzz_robot -p soave-traj -p soave-geom -p soave-robot
 
 # Debian's Chromium for the report's browser tests (tests/python/test_report.py): Playwright
 # drives this system browser and never downloads one. Installed with apt-get where missing

@@ -86,7 +86,7 @@ pub fn mass_matrix_into(
             out[(i, k - 1)] = v;
         }
     }
-    Ok(())
+    error::finite_output(model, "the mass matrix", out.as_slice(), &[("q", q)])
 }
 
 /// The n x n mass matrix `M(q)` (allocates the matrix).

@@ -190,3 +190,47 @@ pub fn finite(name: &str, value: f64) -> Result<f64> {
         Err(Error::invalid(name, value, "must be finite"))
     }
 }
+
+/// `Ok(())` when every value of `out` (the result `what` of a computation on `model`) is
+/// finite. Otherwise the inputs were too large for f64 together with the model's gravity and
+/// masses: the error names the largest of them in magnitude (of `inputs`, `gravity[k]` and
+/// `mass[i]`, the mass of body `i`) with its value, and the first value that overflowed.
+pub(crate) fn finite_output(
+    model: &crate::Model,
+    what: &str,
+    out: &[f64],
+    inputs: &[(&str, &[f64])],
+) -> Result<()> {
+    match out.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(k) => Err(overflowed(model, what, k, out[k], inputs)),
+    }
+}
+
+#[cold]
+fn overflowed(
+    model: &crate::Model,
+    what: &str,
+    k: usize,
+    value: f64,
+    inputs: &[(&str, &[f64])],
+) -> Error {
+    let masses: Vec<f64> = model.joints().iter().map(|j| j.inertial.mass).collect();
+    let (name, i, v) = inputs
+        .iter()
+        .copied()
+        .chain([
+            ("gravity", model.gravity().as_slice()),
+            ("mass", &masses[..]),
+        ])
+        .flat_map(|(n, xs)| xs.iter().enumerate().map(move |(i, &x)| (n, i, x)))
+        .max_by(|a, b| a.2.abs().total_cmp(&b.2.abs()))
+        .unwrap_or(("q", 0, 0.0));
+    Error::invalid(
+        format!("{name}[{i}]"),
+        v,
+        format!(
+            "makes {what}[{k}] = {value}, beyond the range of f64; the joint values, gravity, masses and lengths must be smaller together"
+        ),
+    )
+}

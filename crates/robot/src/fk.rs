@@ -17,6 +17,19 @@ use crate::pose::Transform;
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<Transform> {
     error::joint_vector("q", q, model.dof())?;
     fk_unchecked(model, data, q);
+    let t = &data.tool_pose;
+    error::finite_output(
+        model,
+        "the tool position",
+        t.translation.vector.as_slice(),
+        &[("q", q)],
+    )?;
+    error::finite_output(
+        model,
+        "the tool rotation",
+        t.rotation.matrix().as_slice(),
+        &[("q", q)],
+    )?;
     Ok(data.tool_pose)
 }
 

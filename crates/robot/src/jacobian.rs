@@ -35,7 +35,7 @@ pub fn jacobian_into(
     }
     forward_kinematics(model, data, q)?;
     fill(model, data, out);
-    Ok(())
+    crate::error::finite_output(model, "the Jacobian", out.as_slice(), &[("q", q)])
 }
 
 /// Fills the Jacobian from the poses already in `data`.

@@ -37,6 +37,12 @@ pub fn manipulability(model: &Model, data: &mut Data, q: &[f64]) -> Result<Manip
     sorted.sort_by(|a, b| b.total_cmp(a));
     let prod: f64 = sorted[..k].iter().product();
     let smin = sorted[k - 1];
+    crate::error::finite_output(
+        model,
+        "the singular values",
+        &[prod, sorted[0]],
+        &[("q", q)],
+    )?;
     Ok(Manipulability {
         yoshikawa: prod.abs(),
         min_singular_value: smin,

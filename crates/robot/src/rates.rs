@@ -53,7 +53,9 @@ pub fn jacobian_dot_times_qd(
     error::joint_vector("qd", qd, n)?;
     fk_unchecked(model, data, q);
     let (a, dw) = jdot_qd(model, data, qd);
-    Ok([a.x, a.y, a.z, dw.x, dw.y, dw.z])
+    let out = [a.x, a.y, a.z, dw.x, dw.y, dw.z];
+    error::finite_output(model, "Jdot qd", &out, &[("q", q), ("qd", qd)])?;
+    Ok(out)
 }
 
 /// The outward pass of the module formula on the poses already in `data`.
@@ -160,6 +162,13 @@ pub fn joint_rates_into(
     let rhs = Vector6::from_column_slice(twist_dot) - Vector6::new(a.x, a.y, a.z, dw.x, dw.y, dw.z);
     let y = solve(&rhs)?;
     qdd.copy_from_slice(y.as_slice());
+    let inputs = [
+        ("q", q),
+        ("twist", &twist[..]),
+        ("twist_dot", &twist_dot[..]),
+    ];
+    error::finite_output(model, "qd", qd, &inputs)?;
+    error::finite_output(model, "qdd", qdd, &inputs)?;
     Ok(smin)
 }
 

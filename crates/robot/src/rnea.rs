@@ -79,6 +79,12 @@ pub fn rnea_with<'a>(
     error::joint_vector("qd", qd, n)?;
     error::joint_vector("qdd", qdd, n)?;
     rnea_unchecked(model, data, q, qd, qdd, terms);
+    error::finite_output(
+        model,
+        "tau",
+        &data.tau,
+        &[("q", q), ("qd", qd), ("qdd", qdd)],
+    )?;
     Ok(&data.tau)
 }
 
@@ -182,6 +188,7 @@ pub fn gravity_torques<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Resu
         let z = vec![0.0; n];
         rnea_unchecked(model, data, q, &z, &z, terms);
     }
+    error::finite_output(model, "tau", &data.tau, &[("q", q)])?;
     Ok(&data.tau)
 }
 

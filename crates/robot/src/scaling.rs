@@ -36,6 +36,9 @@ use crate::rnea::{rnea_unchecked, Terms};
 use serde::Serialize;
 use soave_traj::{Cycloidal, Harmonic, MultiPlan, PiecewisePolynomial, Plan, Trajectory};
 
+/// The most golden-section steps [`ScalingOptions::refine_steps`] may ask for.
+pub const MAX_REFINE_STEPS: usize = 1000;
+
 /// Settings of [`dynamic_scaling`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ScalingOptions {
@@ -43,7 +46,7 @@ pub struct ScalingOptions {
     pub period: f64,
     /// Fewest grid intervals over the duration.
     pub min_intervals: usize,
-    /// Golden-section steps of the refinement inside an interval.
+    /// Golden-section steps of the refinement inside an interval, at most [`MAX_REFINE_STEPS`].
     pub refine_steps: usize,
 }
 
@@ -328,7 +331,9 @@ pub fn stretch(plan: &MultiPlan, r: f64) -> Result<MultiPlan> {
 ///
 /// # Errors
 /// [`Error::InvalidInput`] when the plan's axes or the limits do not match the joints;
-/// [`Error::InvalidParameter`] for a limit that is not finite and positive or bad options;
+/// [`Error::InvalidParameter`] for a limit that is not finite and positive or bad options
+/// (a period that is not finite and positive or asks for more than `MAX_SAMPLES` points,
+/// `min_intervals` from `MAX_SAMPLES`, `refine_steps` beyond [`MAX_REFINE_STEPS`]);
 /// [`Error::Infeasible`] when gravity (plus Coulomb friction) alone reaches a limit somewhere,
 /// so that no stretch helps.
 pub fn dynamic_scaling(
@@ -367,6 +372,23 @@ pub fn dynamic_scaling(
             "period",
             options.period,
             "must be finite and > 0 [s]",
+        ));
+    }
+    if options.min_intervals >= soave_traj::MAX_SAMPLES {
+        return Err(Error::invalid(
+            "min_intervals",
+            options.min_intervals as f64,
+            format!(
+                "must be below {} (the most samples of a grid)",
+                soave_traj::MAX_SAMPLES
+            ),
+        ));
+    }
+    if options.refine_steps > MAX_REFINE_STEPS {
+        return Err(Error::invalid(
+            "refine_steps",
+            options.refine_steps as f64,
+            format!("must be at most {MAX_REFINE_STEPS} (each golden-section step shrinks the interval 0.618 times: 80 reach the rounding of f64)"),
         ));
     }
     let t0 = plan.start_time();
@@ -459,6 +481,22 @@ pub fn dynamic_scaling(
         s,
         options.refine_steps,
     );
+    // Torques beyond f64 (a motion of 1e300 rad in 0.05 s) leave no finite factor or ratio.
+    let worst = before
+        .iter()
+        .chain(&after)
+        .position(|x| !x.is_finite())
+        .map(|k| k % n);
+    if let Some(j) = worst.or((!factor.is_finite()).then_some(bj)) {
+        return Err(Error::invalid(
+            format!("trajectory[{j}]"),
+            before[j],
+            format!(
+                "needs a torque on joint {j} beyond the range of f64 (peak |tau| / limit = {}, stretch factor {factor}); the motion is too far or too fast",
+                before[j]
+            ),
+        ));
+    }
     let trajectory = if factor == 1.0 {
         plan.clone()
     } else {
