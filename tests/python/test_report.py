@@ -375,3 +375,34 @@ def test_bad_input_is_refused_by_name(tmp_path):
     with pytest.raises(soave.InvalidInputError, match="^invalid urdf: .*has no movable joint"):
         motion.report(tmp_path / "r.html", urdf=urdf)
     assert not (tmp_path / "r.html").exists()
+
+
+def test_lecture_program_run_report(browser, tmp_path):
+    """The lecture's program (examples/pezzo.pdl with its taught values and I/O scenario), run
+    by soave.pdl.run, written as a soave run folder and viewed: its moves, its lines, its I/O."""
+    ex = Path(__file__).parents[2] / "examples"
+    run = soave.pdl.run(ex / "pezzo.pdl", var=ex / "pezzo.lsv", io=ex / "pezzo.toml")
+    assert run.complete
+    tr = run.trajectory
+    n = tr["q"].shape[1]
+    cols = ["time"] + [f"{p}{j}" for p in ("q", "qd", "qdd") for j in range(1, n + 1)]
+    cols += ["tcp_x", "tcp_y", "tcp_z", "tcp_qw", "tcp_qx", "tcp_qy", "tcp_qz"]
+    table = np.column_stack([tr["time"], tr["q"], tr["qd"], tr["qdd"], tr["tcp_position"], tr["tcp_quaternion"]])
+    np.savetxt(tmp_path / "trajectory.csv", table, delimiter=",", header=",".join(cols), comments="", fmt="%.17g")
+    (tmp_path / "timeline.json").write_text(json.dumps(run.timeline))
+    summary = dict(run.summary, program=str(ex / "pezzo.pdl"))
+    (tmp_path / "summary.json").write_text(json.dumps(summary))
+    pg = Page(browser, soave.view(tmp_path))
+    moves = [e for e in run.timeline if e["kind"] == "move"]
+    assert pg.page.locator(".moves-table tbody tr").count() == len(moves) == run.summary["moves"]
+    instants = [e for e in run.timeline if e["kind"] in ("output", "input", "hand", "write")]
+    assert pg.page.locator(".lanes .tick").count() == len(instants)
+    source = (ex / "pezzo.pdl").read_text().split("\n")
+    m = moves[1]
+    st = pg.seek((m["start"] + m["end"]) / 2)
+    assert st["currentLine"] == m["line"]
+    assert pg.page.locator(".src-line.current .tx").inner_text() == source[m["line"] - 1]
+    assert not_blank(pg.canvas()) > 0.02
+    check_end(pg, {"t": tr["time"], "q": tr["q"], "tcp_position": tr["tcp_position"]})
+    pg.check_clean()
+    pg.close()

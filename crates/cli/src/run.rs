@@ -48,6 +48,9 @@ pub struct RunArgs {
     /// Accept OPEN/CLOSE HAND without a hand number and POS without a configuration (W5).
     #[arg(long)]
     pub lenient: bool,
+    /// Also write the HTML report of the run, DIR/report.html (as `soave view DIR`).
+    #[arg(long)]
+    pub report: bool,
 }
 
 /// The variable file: the one given, else `stem.lsv` or a text `stem.var` beside the program.
@@ -192,9 +195,21 @@ pub fn run(a: RunArgs) -> Result<()> {
     if let Some(p) = &a.plot {
         crate::plot::write(p, &figure(&report, &model, &shown))?;
     }
+    let mut html = String::new();
+    if a.report {
+        let opts = soave_report::RunDirOptions {
+            robot: Some(a.robot.clone()),
+            tip: None,
+            program: Some(a.file.clone()),
+        };
+        html = format!(
+            ", {}",
+            crate::view::write_report(&out, &opts, None)?.0.display()
+        );
+    }
     let s = &report.summary;
     let files = format!(
-        "wrote {}, {}, {}{}",
+        "wrote {}, {}, {}{}{html}",
         written.trajectory.display(),
         written.timeline.display(),
         written.summary.display(),

@@ -62,3 +62,42 @@ fn view_writes_the_report_of_a_run_folder() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("summary.json"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn run_with_report_writes_the_page_of_the_lecture_program() {
+    let d = std::env::temp_dir().join(format!("soave-cli-run-report-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let o = Command::new(env!("CARGO_BIN_EXE_soave"))
+        .current_dir(&root)
+        .args(["run", "examples/pezzo.pdl", "--report", "--out"])
+        .arg(&d)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains("report.html"), "{err}");
+    let page = std::fs::read_to_string(d.join("report.html")).unwrap();
+    let meta = meta_of(&page);
+    let timeline: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("timeline.json")).unwrap()).unwrap();
+    let moves: Vec<&serde_json::Value> = timeline
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["kind"] == "move")
+        .collect();
+    let rows = meta["moves"].as_array().unwrap();
+    assert_eq!(rows.len(), moves.len());
+    for (row, ev) in rows.iter().zip(&moves) {
+        assert_eq!(row["target"], ev["target"]);
+        assert_eq!(row["line"], ev["line"]);
+    }
+    let source = std::fs::read_to_string(root.join("examples/pezzo.pdl")).unwrap();
+    assert_eq!(meta["source"]["text"].as_str(), Some(source.as_str()));
+    assert_eq!(
+        meta["events"].as_array().unwrap().len(),
+        timeline.as_array().unwrap().len()
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
