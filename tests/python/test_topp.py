@@ -214,3 +214,35 @@ def test_tcp_speed_limit_holds():
     assert speed.max() <= 0.3 * (1 + 1e-9)
     assert speed.max() > 0.299
     assert r.tcp_speed_peak <= 0.3 * (1 + 1e-9)
+
+
+def test_degenerate_paths_with_torque_and_tool_speed():
+    # Each gives a result whose every sample is finite and within the limits, or a clear error.
+    robot = soave.Robot.builtin("ur5e")
+    tau = 0.5 * robot.limits["effort"]
+    base = np.array([0.3, -1.2, 1.1, -1.4, 1.2, 0.4])
+    kw = dict(robot=robot, torque=tau, tcp_speed=0.5)
+
+    def check(r):
+        q, qd, qdd = r.eval(resample(r, 4))
+        assert np.isfinite(q).all() and np.isfinite(qd).all() and np.isfinite(qdd).all()
+        assert torque_excess(robot, q, qd, qdd, tau) <= 1e-9
+        speed = np.array([np.linalg.norm(robot.jacobian(q[k])[:3] @ qd[k]) for k in range(len(q))])
+        assert speed.max() <= 0.5 * (1 + 1e-9)
+
+    # Duplicate waypoints.
+    way = base + np.array([0.0, 0.4, 0.4, -0.2])[:, None]
+    check(soave.topp(np.linspace(0, 1, 4), way, 2.0, 8.0, **kw))
+    # A full reversal (out and back along the same joint path: a cusp at the middle).
+    way = base + np.array([0.0, 0.5, 0.0])[:, None] * np.linspace(-1, 1, 6)
+    check(soave.topp(np.linspace(0, 1, 3), way, 2.0, 8.0, **kw))
+    # Through the wrist (joint 4 through 0) and elbow (joint 2 through 0) singularities.
+    way = np.tile(base, (3, 1))
+    way[:, 2] = [0.6, 0.0, -0.6]
+    way[:, 4] = [0.5, 0.0, -0.5]
+    check(soave.topp(np.linspace(0, 1, 3), way, 2.0, 8.0, **kw))
+    # A path that does not move, and one of zero length in s: clear errors, no NaN.
+    with pytest.raises(soave.InfeasibleError, match="unbounded"):
+        soave.topp(np.linspace(0, 1, 4), np.tile(base, (4, 1)), 2.0, 8.0, **kw)
+    with pytest.raises(soave.InvalidInputError, match="invalid s: must be strictly increasing"):
+        soave.topp(np.zeros(2), np.tile(base, (2, 1)), 2.0, 8.0, **kw)

@@ -174,6 +174,15 @@ fn topp(
 ) -> PyResult<PyTopp> {
     let ss = arrays::vector(s, "s")?;
     arrays::finite("s", &ss, "a path parameter")?;
+    if let Some(k) = (1..ss.len()).find(|&k| ss[k] <= ss[k - 1]) {
+        return Err(InvalidInputError::new_err(format!(
+            "invalid s: must be strictly increasing (a path of zero length has nothing to \
+             parameterize), but s[{}] = {} >= s[{k}] = {}",
+            k - 1,
+            ss[k - 1],
+            ss[k]
+        )));
+    }
     let qa = arrays::array(q, "q")?;
     let [rows, dof] = qa.shape[..] else {
         return Err(arrays::shape_error(
