@@ -347,6 +347,15 @@ fn check_frame(name: &str, t: &Transform) -> Result<(), ArmFault> {
     Ok(())
 }
 
+/// A percentage for a message: plainly, or in exponent form when tiny.
+fn percent(v: f64) -> String {
+    if v >= 1e-3 {
+        format!("{v} %")
+    } else {
+        format!("{v:e} %")
+    }
+}
+
 fn fmt_pose(p: &Transform) -> String {
     let t = p.translation.vector * 1000.0;
     format!("({:.3}, {:.3}, {:.3}) mm", t.x, t.y, t.z)
@@ -1109,6 +1118,21 @@ impl Arm for SimArm {
         };
         let qi = self.current().to_vec();
         let (seg, joint, qf) = self.plan_segment(cmd, &kin, &fr, &qi, &label)?;
+        // the motion layer checks and certifies a move on the control period's grid
+        let longest = soave_motion::cartesian::MAX_GRID_POINTS as f64 * self.period;
+        if seg.duration() > longest {
+            return Err(ArmFault::new(
+                CODE_SETTING,
+                format!(
+                    "the move to {label} would last {:.6e} s, more than the {longest:.0} s ({} control periods) a move may take: raise the overrides (speed {}, acceleration {}, deceleration {})",
+                    seg.duration(),
+                    soave_motion::cartesian::MAX_GRID_POINTS,
+                    percent(s.speed_override),
+                    percent(s.acc_override),
+                    percent(s.dec_override)
+                ),
+            ));
+        }
         let mut rec = Rec {
             label,
             seg,

@@ -510,6 +510,17 @@ fn overrides_scale_the_move_and_bad_ones_are_refused() {
     assert!(q.end > joint_duration(&home(), &Q1, 1.0));
     let rec = arm.finish().unwrap();
     assert!(close(rec.moves[0].end, q.end, 1e-9));
+    // a move longer than the motion layer checks (2^20 control periods) is refused
+    let mut arm = self::arm();
+    let mut c = cmd(MoveKind::Joint, joints(&Q1), false, false);
+    c.settings.speed_override = 1e-5;
+    let e = arm.queue(0.0, &c).unwrap_err();
+    assert_eq!(e.code, "R3");
+    assert!(
+        e.message.contains("would last 2.86") && e.message.contains("1e-5 %"),
+        "{}",
+        e.message
+    );
 }
 
 #[test]
@@ -1186,4 +1197,84 @@ fn cartesian_speeds_follow_spd_opt_and_the_override() {
         cases[0].0 > full && cases[4].0 > 1.5 * full,
         "{cases:?} {full}"
     );
+}
+
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+    use soave_testkit::fuzz::{config, wild};
+
+    /// A value that is usually `sane` and sometimes anything.
+    fn maybe(sane: f64) -> impl Strategy<Value = f64> {
+        prop_oneof![3 => Just(sane), 1 => wild()]
+    }
+
+    prop_compose! {
+        fn command()(kind in 0..3usize, dest in 0..7usize, which in 0..3usize,
+                     axis in 0..6usize, bump in maybe(0.0), d in maybe(0.02),
+                     fly in any::<bool>(), advance in any::<bool>(), fly_cart in any::<bool>(),
+                     speed in maybe(100.0), acc in maybe(100.0), per in maybe(100.0),
+                     dist in maybe(0.01), lin in maybe(0.3), tol in maybe(1e-3),
+                     tout in maybe(5.0), term in 0..5usize, spd in 0..4usize,
+                     depth in prop_oneof![Just(3usize), 0..3usize], wait in maybe(0.0))
+                     -> (MoveCommand, f64) {
+            let mut q = [Q1, Q2, Q3][which];
+            q[axis] += bump;
+            let m = soave_robot::builtin("puma560").unwrap();
+            let p = soave_robot::tool_pose(&m, &[Q1, Q2, Q3][(which + 1) % 3]).unwrap();
+            let dest = match dest {
+                0 => joints(&q),
+                1 => pose(p),
+                2 => Destination::Near { target: Target::Joints(q.to_vec()), distance: d },
+                3 => Destination::Away { distance: d },
+                4 => Destination::Relative { by: [d, bump, 0.01], frame: RelFrame::Tool },
+                5 => Destination::About { axis: [bump, 0.0, 1.0], angle: d, frame: RelFrame::User },
+                _ => Destination::Circular {
+                    via: Target::Joints(q.to_vec()),
+                    to: Target::Pose { pose: p, config: String::new() },
+                },
+            };
+            let kind = [MoveKind::Joint, MoveKind::Linear, MoveKind::Circular][kind];
+            let mut c = cmd(kind, dest, fly, advance);
+            let s = &mut c.settings;
+            (s.speed_override, s.acc_override, s.fly_per, s.fly_dist) = (speed, acc, per, dist);
+            (s.lin_spd, s.tol_fine, s.tol_tout, s.queue_depth) = (lin, tol, tout, depth);
+            s.fly_type = if fly_cart { FlyType::Cart } else { FlyType::Norm };
+            s.term_type = [TermType::Fine, TermType::Coarse, TermType::NoSettle,
+                           TermType::JntFine, TermType::JntCoarse][term];
+            s.spd_opt = [SpdOpt::Const, SpdOpt::Lin, SpdOpt::Rot, SpdOpt::Jnt][spd];
+            (c, wait)
+        }
+    }
+
+    proptest! {
+        #![proptest_config(config())]
+
+        /// Whatever the commands, the arm answers or faults, and never panics; what it queued
+        /// plans into a record with one span per queued move.
+        #[test]
+        fn fuzz_sim_never_panics(cmds in prop::collection::vec(command(), 1..5), t in wild()) {
+            let mut arm = SimArm::at_home(puma(), 0.002).unwrap();
+            let mut now = 0.0;
+            let mut queued = 0;
+            for (c, wait) in &cmds {
+                if let Ok(q) = arm.queue(now, c) {
+                    queued += 1;
+                    prop_assert!(q.start >= 0.0 && q.end >= q.start && q.resume_at >= now);
+                    now = q.resume_at;
+                }
+                let w = if wait.is_finite() { wait.abs().min(10.0) } else { 0.0 };
+                now += w;
+                let _ = arm.joints_at(t);
+                let _ = arm.joints_at(now);
+            }
+            let id = Transform::identity();
+            let _ = arm.pose_of(&[t; 6], &id, &id, &id);
+            let _ = arm.joints_of(&id, "S E W", &[t; 6], &id, &id, &id);
+            let _ = arm.idle_at(t);
+            if let Ok(rec) = arm.finish() {
+                prop_assert_eq!(rec.moves.len(), queued);
+            }
+        }
+    }
 }
