@@ -223,9 +223,28 @@ fn r8_endless_loop_hits_the_statement_budget() {
         ),
         &opts,
     );
-    let e = r.error.as_ref().expect("an error");
-    assert_eq!(e.code, "R8");
-    assert_eq!(e.span.line, 6);
+    assert_eq!(
+        err_line(&r),
+        "t.pdl:6:5: runtime error R8: the run executed its limit of 10000 statements (an endless loop?)"
+    );
+    // A WAIT FOR past the run's time limit.
+    let opts = RunOptions {
+        max_time: 5.0,
+        ..RunOptions::default()
+    };
+    let (r, _) = run_on(
+        "t",
+        &prog(
+            "",
+            "  DELAY 1000
+  WAIT FOR $TIMER[1] < 0",
+        ),
+        &opts,
+    );
+    assert_eq!(
+        err_line(&r),
+        "t.pdl:5:3: runtime error R8: the run passed its time limit of 5 s of simulated time"
+    );
 }
 
 #[test]

@@ -92,10 +92,10 @@ impl<'p> Interp<'p, '_> {
             .map(|l| Value::initial(&l.resolved, self.prog))
             .collect();
         self.frames.push(Frame { locals, params });
-        let saved_line = self.line;
+        let saved = (self.line, self.span);
         let flow = self.block(body);
         self.frames.pop();
-        self.line = saved_line;
+        (self.line, self.span) = saved;
         let flow = flow?;
         let value = self.ret.take();
         if routine.ret_resolved == Type::Void {

@@ -28,12 +28,7 @@ impl Interp<'_, '_> {
     pub(crate) fn advance_to(&mut self, t: f64) -> R<()> {
         let t = t.max(self.now);
         if t > self.opts.max_time {
-            let span = Span {
-                line: self.line,
-                col: 1,
-                start: 0,
-                end: 0,
-            };
+            let span = self.span;
             return Err(rt(
                 "R8",
                 span,

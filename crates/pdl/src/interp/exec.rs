@@ -13,12 +13,7 @@ impl<'p> Interp<'p, '_> {
     pub(crate) fn tick(&mut self) -> R<()> {
         self.steps += 1;
         if self.steps > self.opts.max_steps {
-            let span = Span {
-                line: self.line,
-                col: 1,
-                start: 0,
-                end: 0,
-            };
+            let span = self.span;
             return Err(rt(
                 "R8",
                 span,
@@ -57,6 +52,7 @@ impl<'p> Interp<'p, '_> {
             self.check_handlers()?;
         }
         self.line = s.span.line;
+        self.span = s.span;
         self.tick()?;
         match &s.kind {
             StmtKind::Assign { target, value } => {

@@ -120,11 +120,10 @@ impl<'p> Interp<'p, '_> {
         for w in whens {
             if pick(&w.trigger) {
                 fired = true;
-                let saved = (self.in_handler, self.line);
+                let saved = (self.in_handler, self.line, self.span);
                 self.in_handler = true;
                 let r = self.block(&w.body);
-                self.in_handler = saved.0;
-                self.line = saved.1;
+                (self.in_handler, self.line, self.span) = saved;
                 r?;
             }
         }

@@ -93,6 +93,8 @@ pub(crate) struct Interp<'p, 'a> {
     now: f64,
     /// The line of the statement running.
     line: u32,
+    /// The place of the statement running (for the run's limits, R8).
+    span: Span,
     /// Statements executed.
     steps: u64,
     /// Set when an expression reads the time ($TIMER, CLOCK, ARM_POS, ARM_JNTP).
@@ -158,6 +160,7 @@ impl<'p, 'a> Interp<'p, 'a> {
             next_input: 0,
             now: 0.0,
             line: prog.name.span.line,
+            span: prog.name.span,
             steps: 0,
             read_time: false,
             events: Vec::new(),
@@ -239,13 +242,7 @@ impl<'p, 'a> Interp<'p, 'a> {
             }
             Err(f) => {
                 if error.is_none() {
-                    let span = Span {
-                        line: self.line,
-                        col: 1,
-                        start: 0,
-                        end: 0,
-                    };
-                    error = Some(Diagnostic::error(f.code, span, f.message));
+                    error = Some(Diagnostic::error(f.code, self.span, f.message));
                 }
             }
         }
