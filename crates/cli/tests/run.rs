@@ -305,3 +305,48 @@ fn a_bad_scenario_is_reported_at_its_line() {
     assert!(!dir.join("o/summary.json").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_urdf_arm_and_a_plot() {
+    let dir = scratch("urdf");
+    std::fs::write(
+        dir.join("three.pdl"),
+        "PROGRAM three\nBEGIN\n  MOVE TO {20, -10, 30}\n  MOVE TO {0, 0, 0}\nEND three\n",
+    )
+    .unwrap();
+    let urdf = root().join("tests/python/data/meshed_arm/arm.urdf");
+    let out = soave()
+        .current_dir(&dir)
+        .args([
+            "run",
+            "three.pdl",
+            "--out",
+            "o",
+            "--plot",
+            "o/run.html",
+            "--robot",
+        ])
+        .arg(&urdf)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let s = json(&dir.join("o/summary.json"));
+    assert_eq!(s["robot"], "meshed_arm");
+    assert_eq!(s["joints"].as_array().unwrap().len(), 3);
+    assert_eq!(
+        s["urdf"].as_str().map(PathBuf::from),
+        Some(std::fs::canonicalize(&urdf).unwrap())
+    );
+    let csv = std::fs::read_to_string(dir.join("o/trajectory.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "time,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3,tcp_x,tcp_y,tcp_z,tcp_qw,tcp_qx,tcp_qy,tcp_qz"
+    );
+    let html = std::fs::read_to_string(dir.join("o/run.html")).unwrap();
+    assert!(
+        html.contains("soave run three.pdl") && html.contains("<svg"),
+        "{}",
+        &html[..200]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
