@@ -142,3 +142,27 @@ END t
         "t.pdl:3:20: runtime error R1: CONDITION[4] is not defined yet: its CONDITION statement has not run"
     );
 }
+
+#[test]
+fn a_wait_for_sees_what_a_handler_sets_at_its_scan() {
+    let src = "PROGRAM t
+VAR flag : BOOLEAN
+VAR c : REAL
+BEGIN
+  flag := FALSE
+  CONDITION[1]:
+    WHEN $TIMER[1] > 250 DO
+      flag := TRUE
+  ENDCONDITION
+  ENABLE CONDITION[1]
+  WAIT FOR flag
+  c := CLOCK
+  WRITE (c, NL)
+END t
+";
+    let (r, _) = run(src);
+    assert!(r.completed(), "{}", err_line(&r));
+    // The handler fires at the 0.26 s scan; the WAIT FOR ends at that same scan.
+    let c: f64 = r.output.trim().parse().unwrap();
+    assert!(close(c, 0.26), "{}", r.output);
+}

@@ -124,7 +124,8 @@ impl Interp<'_, '_> {
             if self.eval_bool(cond)? {
                 break;
             }
-            let timed = self.read_time;
+            // A handler watching an expression may change what the condition reads at any scan.
+            let timed = self.read_time || self.watch > 0;
             let target = if timed {
                 k + 1
             } else {
