@@ -161,6 +161,9 @@ struct Rec {
     joint: Option<MoveOptions>,
     /// The ending asked for (`End::Fine` for MOVE or a fly without a zone).
     end: End,
+    /// A linear move's world target and options: the program plans it itself (so that a
+    /// FLY_CART blend into the next linear move can make the two one path).
+    linear: Option<(Transform, CartesianOptions)>,
     qf: Vec<f64>,
     frames: Frames,
     kin: Arc<Model>,
@@ -216,8 +219,13 @@ fn touched(m: &Motion, k: usize) -> bool {
 type TargetPose = (Transform, Option<Configuration>, Option<Vec<f64>>);
 
 /// A planned move: its segment, the options of a joint move that the program plans itself,
-/// and the joints where it ends.
-type Planned = (Arc<dyn Segment>, Option<MoveOptions>, Vec<f64>);
+/// the joints where it ends, and for a linear move its world target and options.
+type Planned = (
+    Arc<dyn Segment>,
+    Option<MoveOptions>,
+    Vec<f64>,
+    Option<(Transform, CartesianOptions)>,
+);
 
 /// One step of the final program.
 #[derive(Debug, Clone, Copy)]
@@ -823,6 +831,7 @@ impl SimArm {
             }
             MoveKind::Linear | MoveKind::Circular => {
                 let o = cartesian_options(s, self.period, self.cart_acc);
+                let mut linear = None;
                 let mv = match (&cmd.dest, cmd.kind) {
                     (Destination::Circular { via, to }, MoveKind::Circular) => {
                         let (vp, _, _) = self.target_pose(via, kin, fr, label)?;
@@ -846,6 +855,7 @@ impl SimArm {
                             configuration: c,
                             ..o
                         };
+                        linear = Some((tp, o));
                         CartesianMove::linear(kin, index, qi, &tp, &o)
                     }
                 };
@@ -853,7 +863,7 @@ impl SimArm {
                 let mut st = JointState::zeros(self.model.dof());
                 mv.eval(mv.duration(), &mut self.ws, &mut st)
                     .map_err(|e| motion_fault(label, &e))?;
-                Ok((Arc::new(mv), None, st.q))
+                Ok((Arc::new(mv), None, st.q, linear))
             }
         }
     }
@@ -897,7 +907,7 @@ impl SimArm {
             law: ProfileKind::Trapezoid,
             end: End::Fine,
         });
-        Ok((Arc::new(mv), opts, qf.to_vec()))
+        Ok((Arc::new(mv), opts, qf.to_vec(), None))
     }
 
     /// Plans a move that runs alone (it starts and ends at rest) as the final plan will, and
@@ -923,13 +933,15 @@ impl SimArm {
                 dec_override: s.dec_override / (k * k),
                 ..s.clone()
             };
-            let (seg, joint, _) = self.joint_segment(qi, &rec.qf, &scaled, &rec.label)?;
+            let (seg, joint, _, _) = self.joint_segment(qi, &rec.qf, &scaled, &rec.label)?;
             (rec.seg, rec.joint) = (seg, joint);
         } else {
             rec.seg = Arc::new(Scaled {
                 seg: Arc::clone(&rec.seg),
                 k,
             });
+            // planned here now: the program cannot make it part of a FLY_CART chain
+            rec.linear = None;
         }
         Ok(())
     }
@@ -1040,10 +1052,20 @@ impl SimArm {
     fn add(p: &mut Program, r: &Rec, end: End) -> soave_motion::Result<usize> {
         // the move's frames: its TCP is the one the final motion reports while it runs
         p.set_frames(&r.frames)?;
+        if let Some((world, o)) = &r.linear {
+            return p.linear_to(&r.frames.to_user(world), o, end);
+        }
         match r.joint {
             Some(o) => p.joint_to(&r.qf, &MoveOptions { end, ..o }),
             None => p.push(Box::new(Shared(Arc::clone(&r.seg))), end),
         }
+    }
+
+    /// Whether move `k - 1` flies into move `k` by a FLY_CART corner: the program makes the
+    /// two one path, so a plan cannot start at `k`.
+    fn fly_cart_into(&self, k: usize) -> bool {
+        let (a, b) = (&self.recs[k - 1], &self.recs[k]);
+        matches!(a.end, End::FlyCartesian { .. }) && a.linear.is_some() && b.linear.is_some()
     }
 
     /// When a move queued at `now` finds room in a queue of `depth` waiting moves.
@@ -1117,7 +1139,7 @@ impl Arm for SimArm {
             uframe: s.uframe,
         };
         let qi = self.current().to_vec();
-        let (seg, joint, qf) = self.plan_segment(cmd, &kin, &fr, &qi, &label)?;
+        let (seg, joint, qf, linear) = self.plan_segment(cmd, &kin, &fr, &qi, &label)?;
         // the motion layer checks and certifies a move on the control period's grid
         let longest = soave_motion::cartesian::MAX_GRID_POINTS as f64 * self.period;
         if seg.duration() > longest {
@@ -1137,7 +1159,16 @@ impl Arm for SimArm {
             label,
             seg,
             joint,
-            end,
+            end: match end {
+                // the constant-speed Cartesian blend exists between linear moves only
+                End::FlyDistance { distance }
+                    if cmd.settings.fly_type == FlyType::Cart && linear.is_some() =>
+                {
+                    End::FlyCartesian { distance }
+                }
+                e => e,
+            },
+            linear,
             qf,
             frames: fr,
             kin,
@@ -1175,9 +1206,10 @@ impl Arm for SimArm {
                 // chain from the latest such move on, planned alone, gives the times that the
                 // whole chain would, provided that move stays untouched by the new blend. So
                 // the cut is tried first and the whole chain planned again only without one.
-                let cut = (chain.first + 1..index)
-                    .rev()
-                    .find(|&k| self.recs[k].plan.as_ref().is_none_or(PlanRef::untouched));
+                let cut = (chain.first + 1..index).rev().find(|&k| {
+                    self.recs[k].plan.as_ref().is_none_or(PlanRef::untouched)
+                        && !self.fly_cart_into(k)
+                });
                 let mut attempt = None;
                 if let Some(c) = cut {
                     let m = plan(c)?;

@@ -1278,3 +1278,47 @@ mod fuzz {
         }
     }
 }
+
+#[test]
+fn fly_cart_between_linear_moves_keeps_the_tool_speed() {
+    let m = puma();
+    let mut arm = SimArm::new(puma(), &Q1, 0.002).unwrap();
+    let rel = |by| Destination::Relative {
+        by,
+        frame: RelFrame::Base,
+    };
+    let mut c = cmd(MoveKind::Linear, rel([0.15, 0.0, 0.0]), true, true);
+    c.settings.fly_type = FlyType::Cart;
+    c.settings.fly_dist = 0.02;
+    c.settings.lin_spd = 0.1;
+    let a = arm.queue(0.0, &c).unwrap();
+    let mut d = cmd(MoveKind::Linear, rel([0.0, 0.15, 0.0]), false, false);
+    d.settings.lin_spd = 0.1;
+    let b = arm.queue(0.0, &d).unwrap();
+    let rec = arm.finish().unwrap();
+    let mo = rec.motion.unwrap();
+    assert!(close(rec.moves[1].start, b.start, 1e-9) && close(rec.moves[1].end, b.end, 1e-9));
+    assert!(close(rec.moves[0].start, a.start, 1e-9));
+    // the tool's speed from 1 s after the start to 1 s before the end
+    let mut ws = soave_motion::Workspace::new(&m);
+    let mut st = soave_motion::JointState::zeros(6);
+    let corner =
+        soave_robot::tool_pose(&m, &Q1).unwrap().translation.vector + Vector3::new(0.15, 0.0, 0.0);
+    let (mut vmin, mut vmax, mut dmin) = (f64::INFINITY, 0.0f64, f64::INFINITY);
+    let (t0, t1) = (rec.moves[0].start + 1.0, rec.moves[1].end - 1.0);
+    for k in 0..=500 {
+        let t = t0 + (t1 - t0) * k as f64 / 500.0;
+        let (w, tw) = mo.tcp(t, &mut ws, &mut st).unwrap();
+        let v = Vector3::new(tw[0], tw[1], tw[2]).norm();
+        (vmin, vmax) = (vmin.min(v), vmax.max(v));
+        dmin = dmin.min((w.translation.vector - corner).norm());
+    }
+    // one speed through the corner (the PUMA's joint limits slow the whole path uniformly
+    // below the programmed 0.1 m/s), on the arc tangent to both lines 20 mm from the corner
+    assert!(
+        vmin > 0.04 && vmax <= 0.1 + 1e-12 && vmax - vmin < 1e-9 * vmax,
+        "{vmin} {vmax}"
+    );
+    assert!(close(dmin, 0.02 * (2f64.sqrt() - 1.0), 1e-6), "{dmin}");
+    assert_eq!(mo.blends().len(), 1);
+}
