@@ -984,6 +984,75 @@ FUZZ["Program.circular_to"] = (
 )
 
 
+PATH_KIND = optional(st.one_of(st.sampled_from(["joint", "linear"]), TEXT))
+REL_FRAME = optional(st.one_of(st.sampled_from(["base", "tool", "user"]), TEXT))
+
+
+def robot_of(prog):
+    return POOLS["robots"][[x.dof for x in POOLS["robots"]].index(prog.current.shape[0])]
+
+
+@st.composite
+def near_here(draw, prog):
+    """A pose near the program's TCP (often reachable) or any pose-like input."""
+    r = robot_of(prog)
+    if draw(st.booleans()):
+        here = np.array(r.fk(prog.current))
+        here[:3, 3] += np.asarray(draw(array_of((3,), st.floats(-0.1, 0.1))), dtype=float)
+        return here
+    return draw(pose_like(r))
+
+
+@st.composite
+def frames_args(draw):
+    prog = draw(program())
+    r = robot_of(prog)
+    return {"_self": prog, **{k: draw(optional(pose_like(r))) for k in ("base", "tool", "uframe")}}
+
+
+FUZZ["Program.set_frames"] = (frames_args(), lambda d: call("Program.set_frames", d["_self"].set_frames, **kw(d)))
+
+
+@st.composite
+def relative_args(draw, kind):
+    prog = draw(program())
+    d = {"_self": prog, "path": draw(PATH_KIND), "fly": draw(MOVE_OPTIONS["fly"])}
+    if kind in ("move_to", "near"):
+        d["pose"] = draw(near_here(prog))
+    if kind in ("near", "away"):
+        d["distance"] = draw(scalar_forms(st.one_of(st.floats(-0.1, 0.1), NUMBER)))
+    if kind == "translate":
+        d["by"] = draw(st.one_of(array_of((3,), st.floats(-0.1, 0.1)), V3))
+        d["frame"] = draw(REL_FRAME)
+    if kind == "rotate":
+        d["axis"] = draw(st.one_of(array_of((3,), st.floats(-1, 1)), V3))
+        d["angle"] = draw(scalar_forms(st.one_of(st.floats(-1, 1), NUMBER)))
+        d["frame"] = draw(REL_FRAME)
+    return d
+
+
+FUZZ["Program.move_to"] = (
+    relative_args("move_to"),
+    lambda d: call("Program.move_to", d["_self"].move_to, d["pose"], **kw(d, "pose")),
+)
+FUZZ["Program.near"] = (
+    relative_args("near"),
+    lambda d: call("Program.near", d["_self"].near, d["pose"], d["distance"], **kw(d, "pose", "distance")),
+)
+FUZZ["Program.away"] = (
+    relative_args("away"),
+    lambda d: call("Program.away", d["_self"].away, d["distance"], **kw(d, "distance")),
+)
+FUZZ["Program.translate"] = (
+    relative_args("translate"),
+    lambda d: call("Program.translate", d["_self"].translate, d["by"], **kw(d, "by")),
+)
+FUZZ["Program.rotate"] = (
+    relative_args("rotate"),
+    lambda d: call("Program.rotate", d["_self"].rotate, d["axis"], d["angle"], **kw(d, "axis", "angle")),
+)
+
+
 @fuzz("Program.dwell", _self=program(), seconds=scalar_forms(st.one_of(st.floats(0, 5), NUMBER)))
 def _(d):
     call("Program.dwell", d["_self"].dwell, d["seconds"])
@@ -1060,37 +1129,6 @@ def _(d):
 
 
 
-# Time-optimal path parameterization.
-@fuzz(
-    "topp",
-    p=interpolation(),
-    vmax=st.one_of(P, vector(1, 8, POSITIVE)),
-    amax=st.one_of(P, vector(1, 8, POSITIVE)),
-    bc=optional(st.one_of(st.sampled_from(["clamped", "natural"]), TEXT)),
-    grid=optional(st.one_of(st.integers(-2, 300), NUMBER)),
-    start_speed=optional(st.one_of(st.floats(0, 2), NUMBER)),
-    end_speed=optional(st.one_of(st.floats(0, 2), NUMBER)),
-)
-def _(d):
-    extra = {k: d[k] for k in ("bc", "grid", "start_speed", "end_speed") if d[k] is not None}
-    s = d["p"]["t"] if d["p"]["t"] is not None else np.linspace(0, 1, len(np.atleast_1d(d["p"]["q"])))
-    call("topp", soave.topp, s, d["p"]["q"], d["vmax"], d["amax"], **extra)
-
-
-def topps():
-    rng = np.random.default_rng(5)
-    out = []
-    for dof, n in [(1, 3), (6, 8)]:
-        way = rng.uniform(-1, 1, (n, dof))
-        out.append(soave.topp(np.linspace(0, 1, n), way, 1.5, 4.0, grid=60))
-    return out
-
-
-@fuzz("Topp.eval", _self=pool("topps"), t=MOTION_T)
-def _(d):
-    call("Topp.eval", d["_self"].eval, d["t"])
-
-
 # Time-optimal path parameterization
 @st.composite
 def topp_args(draw):
@@ -1135,11 +1173,11 @@ PROPERTIES = {
         "name", "dof", "joint_names", "joint_kinds", "source", "analytic_ik", "limits", "masses",
         "base", "tool",
     ],
-    "Program": ["current"],
+    "Program": ["current", "frames", "current_pose"],
     "Motion": ["duration"],
     "Topp": [
         "duration", "grid", "times", "path_speed", "velocity_peaks", "acceleration_peaks",
-        "rounds", "stops",
+        "rounds", "stops", "torque_range", "tcp_speed_peak",
     ],
 }
 POOL_OF = {

@@ -253,7 +253,13 @@ fn frame_of(
     pose.filter(|p| !p.is_none())
         .map(|p| {
             pose_of(p).map_err(|e| {
-                Python::attach(|py| InvalidInputError::new_err(format!("{name}: {}", e.value(py))))
+                // "invalid pose: why" becomes "invalid tool: why", so that the message names
+                // the parameter as every other refusal does.
+                Python::attach(|py| {
+                    let msg = e.value(py).to_string();
+                    let why = msg.strip_prefix("invalid pose: ").unwrap_or(&msg);
+                    InvalidInputError::new_err(format!("invalid {name}: {why}"))
+                })
             })
         })
         .transpose()
