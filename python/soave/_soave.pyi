@@ -516,7 +516,7 @@ class Motion:
         """index, factor, for_limits, for_blends of each slowed move."""
     def certificate(self) -> dict[str, Any]:
         """Per-joint peaks (peak_torque: a bound; torque_reached: reached at a point), position
-        range, uses of the limits, torque_points, torque_boxes."""
+        range, uses of the limits, torque_points, torque_boxes, torque_refinements."""
     def report(
         self,
         path: str | os.PathLike[str],

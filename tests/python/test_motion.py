@@ -395,3 +395,95 @@ def test_fly_cart_keeps_the_tcp_speed_through_the_corner():
     np.testing.assert_allclose(robot.fk(p.current), b, atol=1e-9)
     with pytest.raises(soave.InvalidInputError, match="fly_cart"):
         p.linear_to(b, fly=50, fly_cart=0.01, **lim)
+
+
+# A 6R arm with offsets everywhere (no closed-form inverse kinematics: soave runs Newton's
+# method along its Cartesian moves), the same arm as crates/motion/tests/cartesian.rs.
+ARM6 = """<?xml version="1.0"?>
+<robot name="arm6">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/>
+  <link name="l4"/><link name="l5"/><link name="l6"/><link name="tool"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="3"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.05 0.08 0"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="100" velocity="3"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0 -0.02 0.4"/><axis xyz="0 1 0"/><limit lower="-2.8" upper="2.8" effort="50" velocity="3"/></joint>
+  <joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/>
+    <origin xyz="0.3 0.03 0.04"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="20" velocity="4"/></joint>
+  <joint name="j5" type="revolute"><parent link="l4"/><child link="l5"/>
+    <origin xyz="0.06 0 0.02"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="20" velocity="4"/></joint>
+  <joint name="j6" type="revolute"><parent link="l5"/><child link="l6"/>
+    <origin xyz="0.05 0.01 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="10" velocity="5"/></joint>
+  <joint name="flange" type="fixed"><parent link="l6"/><child link="tool"/><origin xyz="0.08 0 0"/></joint>
+</robot>"""
+
+
+def _circle(p0, p1, p2):
+    """Centre, unit normal and radius of the circle through three points (numpy only)."""
+    a, b = p1 - p0, p2 - p0
+    n = np.cross(a, b)
+    c = p0 + (np.dot(b, b) * np.cross(n, a) + np.dot(a, a) * np.cross(b, n)) / (2 * np.dot(n, n))
+    return c, n / np.linalg.norm(n), np.linalg.norm(p0 - c)
+
+
+@needs(pin, reason="pinocchio is the oracle")
+def test_pinocchio_reproduces_the_tcp_path_of_linear_and_circular_moves_on_a_urdf_arm():
+    # pinocchio's forward kinematics of soave's sampled joints puts the TCP on the programmed
+    # segment and circle to 1e-9 m, the orientation on the axis-angle geodesic to 1e-9, and
+    # pinocchio's TCP velocity never above the programmed linear speed.
+    robot = soave.Robot.from_urdf(ARM6)
+    model = pin.buildModelFromXML(ARM6)
+    data = model.createData()
+    fid = model.getFrameId("tool")
+    lim = dict(linear_speed=0.25, linear_acceleration=1.0, angular_speed=1.0, angular_acceleration=4.0)
+    rng = np.random.default_rng(93)
+    checked = 0
+    for case in range(max(SWEEP // 400, 3)):
+        q0 = np.array([0.0, 0.5, 0.6, 0.0, 0.7, 0.0]) + rng.uniform(-0.3, 0.3, 6)
+        a = robot.fk(q0 + rng.uniform(-0.3, 0.3, 6))
+        b = robot.fk(q0 + rng.uniform(-0.3, 0.3, 6))
+        start = robot.fk(q0)
+        p = soave.Program(robot, q0)
+        try:
+            p.linear_to(a, **lim)
+            mid = (a[:3, 3] + b[:3, 3]) / 2
+            side = np.cross(b[:3, 3] - a[:3, 3], rng.normal(size=3))
+            via = mid + 0.04 * side / np.linalg.norm(side)
+            p.circular_to(via, b, **lim)
+        except soave.InfeasibleError as e:  # a random target off the branch or the limits
+            assert str(e).startswith("move ")
+            continue
+        m = p.plan()
+        s = m.sample(0.002)
+        t1 = m.moves()[0]["end"]
+        centre, normal, radius = _circle(a[:3, 3], via, b[:3, 3])
+        for k in range(len(s["t"])):
+            q, qd = s["q"][k], s["qd"][k]
+            pin.forwardKinematics(model, data, q, qd)
+            pin.updateFramePlacements(model, data)
+            oMf = data.oMf[fid]
+            x, R = oMf.translation, oMf.rotation
+            assert np.abs(x - s["tcp_position"][k]).max() < 1e-9
+            first = s["t"][k] <= t1
+            p0, p1 = (start, a) if first else (a, b)
+            if first:
+                u = (p1[:3, 3] - p0[:3, 3]) / np.linalg.norm(p1[:3, 3] - p0[:3, 3])
+                rel = x - p0[:3, 3]
+                assert np.linalg.norm(rel - u * np.dot(rel, u)) < 1e-9
+            else:
+                rel = x - centre
+                assert abs(np.dot(rel, normal)) < 1e-9
+                assert abs(np.linalg.norm(rel) - radius) < 1e-9
+            # orientation: R0 Exp(u w), w the axis of R0^T R1, u in [0, angle]
+            w = pin.log3(p0[:3, :3].T @ p1[:3, :3])
+            angle = np.linalg.norm(w)
+            r = pin.log3(p0[:3, :3].T @ R)
+            along = np.dot(r, w) / angle
+            assert -1e-9 <= along <= angle + 1e-9
+            assert np.abs(p0[:3, :3] @ pin.exp3(w / angle * along) - R).max() < 1e-9
+            v = pin.getFrameVelocity(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+            assert np.linalg.norm(v.linear) <= lim["linear_speed"] * (1 + 1e-9)
+            assert np.abs(np.concatenate([v.linear, v.angular]) - s["tcp_twist"][k]).max() < 1e-9
+            checked += 1
+    assert checked > 500

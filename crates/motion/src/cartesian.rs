@@ -77,6 +77,11 @@ const SLOWDOWN_MARGIN: f64 = 1e-9;
 /// hundreds of MB.
 pub const MAX_GRID_POINTS: usize = 1 << 20;
 
+/// Fewest grid intervals a move is checked on, however long the period: a move at rest at both
+/// ends checked on its two end points alone would show no speed at all, and a local maximum is
+/// refined only between two grid neighbours.
+pub const MIN_GRID_INTERVALS: usize = 4;
+
 /// Golden-section iterations of a refinement (the bracket shrinks by 0.618 each).
 const REFINE_ITERATIONS: usize = 40;
 
@@ -621,7 +626,7 @@ impl CartesianMove {
                     None,
                 ));
             }
-            let n = (points as usize).max(1);
+            let n = (points as usize).max(MIN_GRID_INTERVALS);
             let h = t_base / n as f64;
             let mut grid = Vec::with_capacity(n + 1);
             let mut samples: Vec<Sample> = Vec::with_capacity(n + 1);

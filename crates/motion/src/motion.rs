@@ -13,9 +13,13 @@ use std::sync::Arc;
 /// another thread costs microseconds; a point, eval plus RNEA, about 0.3 us).
 const TORQUE_POINTS_PER_THREAD: usize = 4000;
 
-/// Per joint the peak |torque| of a range of grid points, and the (piece, time) of the points
-/// over an effort limit.
-type GridPeaks = (Vec<f64>, Vec<(usize, f64)>);
+/// Per joint the peak |torque| of a range of grid points, the (piece, time) of the points over
+/// an effort limit, and per (piece, joint) the largest |torque| with its time.
+type GridPeaks = (Vec<f64>, Vec<(usize, f64)>, Vec<(f64, f64)>);
+
+/// Golden-section iterations refining the largest sampled torque of each joint on each sampled
+/// piece (the bracket, two grid intervals, shrinks by 0.618 each: 24 leave 1e-5 of it).
+const TORQUE_REFINE_ITERATIONS: usize = 24;
 
 /// One piece of the timeline: a move alone, or the blend of a move into the next.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -98,7 +102,9 @@ pub struct Certificate {
     /// Peak |torque| [N·m or N] (rigid bodies, gravity, friction, armature): over joint moves
     /// and their blends a rigorous upper bound (interval inverse dynamics, branch and bound,
     /// within [`crate::torque::TOLERANCE`] of the effort limit above `torque_reached`); over
-    /// other segments the largest on the control period's grid plus both sides of every break.
+    /// other segments the largest on the control period's grid plus both sides of every break,
+    /// each joint's largest on each piece refined by a golden-section search (sampled, not a
+    /// bound).
     pub peak_torque: Vec<f64>,
     /// Largest |torque| computed at a point of the motion (a torque the motion reaches;
     /// `peak_torque` is at least this).
@@ -117,6 +123,10 @@ pub struct Certificate {
     pub torque_points: usize,
     /// Number of interval enclosures of the torque (time boxes of the branch and bound).
     pub torque_boxes: usize,
+    /// Number of sampled torque maxima (one per joint and sampled piece) refined by a
+    /// golden-section search between their grid neighbours; their points are counted in
+    /// `torque_points`.
+    pub torque_refinements: usize,
 }
 
 impl Certificate {
@@ -206,6 +216,7 @@ impl Motion {
                 torque_use: vec![0.0; dof],
                 torque_points: 0,
                 torque_boxes: 0,
+                torque_refinements: 0,
             },
             slowed,
             torque_over: Vec::new(),
@@ -330,22 +341,28 @@ impl Motion {
         let this = &*self;
         let chunk = times.len().div_ceil(parts).max(1);
         let lim = &limits;
+        let pieces = self.pieces.len();
         let run = |ts: &[f64]| -> Result<GridPeaks> {
             let mut ws = Workspace::new(&this.model);
             let mut s = JointState::zeros(dof);
             let mut peak = vec![0.0; dof];
             let mut over = Vec::new();
+            let mut best = vec![(0.0_f64, 0.0_f64); pieces * dof];
             for &t in ts {
                 this.eval(t, &mut ws, &mut s)?;
                 let tau = soave_robot::rnea(&this.model, &mut ws.data, &s.q, &s.qd, &s.qdd)?;
+                let k = this.piece_at(t);
                 for (j, (p, x)) in peak.iter_mut().zip(tau).enumerate() {
                     *p = f64::max(*p, x.abs());
+                    if x.abs() > best[k * dof + j].0 {
+                        best[k * dof + j] = (x.abs(), t);
+                    }
                     if x.abs() > lim[j] {
-                        over.push((this.piece_at(t), t));
+                        over.push((k, t));
                     }
                 }
             }
-            Ok((peak, over))
+            Ok((peak, over, best))
         };
         // The ranges run on rayon's pool, shared by the whole process (no threads started per
         // plan).
@@ -354,14 +371,25 @@ impl Motion {
         } else {
             times.par_chunks(chunk).map(run).collect()
         };
+        let mut best = vec![(0.0_f64, 0.0_f64); pieces * dof];
         for r in results {
-            let (p, o) = r?;
+            let (p, o, b) = r?;
             for (j, x) in p.into_iter().enumerate() {
                 peak[j] = peak[j].max(x);
                 reached[j] = reached[j].max(x);
             }
             over.extend(o);
+            for (slot, x) in best.iter_mut().zip(b) {
+                if x.0 > slot.0 {
+                    *slot = x;
+                }
+            }
         }
+        // Each joint's largest sampled torque on each sampled piece, refined by a golden-section
+        // search over the two grid intervals around it (a peak between grid points is found
+        // to the bracket's precision).
+        let (refinements, refined_points) =
+            self.refine_torques(&best, &limits, &mut peak, &mut reached, &mut over)?;
         // the moves of each piece over a limit, with the times to look at
         self.torque_over.clear();
         for (k, t) in over {
@@ -373,9 +401,81 @@ impl Motion {
         let c = &mut self.certificate;
         c.peak_torque = peak;
         c.torque_reached = reached;
-        c.torque_points = times.len() + b.points;
+        c.torque_points = times.len() + b.points + refined_points;
         c.torque_boxes = b.boxes;
+        c.torque_refinements = refinements;
         Ok(())
+    }
+
+    /// The golden-section refinement of the sampled torque maxima `best` (per piece and
+    /// joint: |torque| and time, 0 where the piece was not sampled). Updates the peaks, the
+    /// reached torques and the points over a limit; returns the refinements made and the
+    /// torque points they computed.
+    fn refine_torques(
+        &self,
+        best: &[(f64, f64)],
+        limits: &[f64],
+        peak: &mut [f64],
+        reached: &mut [f64],
+        over: &mut Vec<(usize, f64)>,
+    ) -> Result<(usize, usize)> {
+        const INV_PHI: f64 = 0.618_033_988_749_894_9;
+        let dof = self.model.dof();
+        let mut ws = Workspace::new(&self.model);
+        let mut s = JointState::zeros(dof);
+        let (mut refinements, mut points) = (0, 0);
+        for (slot, &(value, centre)) in best.iter().enumerate() {
+            if value <= 0.0 {
+                continue;
+            }
+            let (k, j) = (slot / dof, slot % dof);
+            let lo = self.piece_starts[k];
+            let hi = self
+                .piece_starts
+                .get(k + 1)
+                .copied()
+                .unwrap_or(self.duration);
+            let (mut a, mut b) = (
+                (centre - self.period).max(lo),
+                (centre + self.period).min(hi),
+            );
+            if b <= a {
+                continue;
+            }
+            let mut torque = |t: f64| -> Result<f64> {
+                self.eval(t, &mut ws, &mut s)?;
+                let tau = soave_robot::rnea(&self.model, &mut ws.data, &s.q, &s.qd, &s.qdd)?;
+                points += 1;
+                for (i, x) in tau.iter().enumerate() {
+                    peak[i] = peak[i].max(x.abs());
+                    reached[i] = reached[i].max(x.abs());
+                    if x.abs() > limits[i] {
+                        over.push((k, t));
+                    }
+                }
+                Ok(tau[j].abs())
+            };
+            let mut c = b - INV_PHI * (b - a);
+            let mut d = a + INV_PHI * (b - a);
+            let (mut fc, mut fd) = (torque(c)?, torque(d)?);
+            for _ in 0..TORQUE_REFINE_ITERATIONS {
+                if fc > fd {
+                    b = d;
+                    d = c;
+                    fd = fc;
+                    c = b - INV_PHI * (b - a);
+                    fc = torque(c)?;
+                } else {
+                    a = c;
+                    c = d;
+                    fc = fd;
+                    d = a + INV_PHI * (b - a);
+                    fd = torque(d)?;
+                }
+            }
+            refinements += 1;
+        }
+        Ok((refinements, points))
     }
 
     /// The dynamic scaling that brings every move whose torque (or its bound) is over an effort

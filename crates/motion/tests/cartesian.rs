@@ -12,7 +12,9 @@ use nalgebra::{Matrix3, Rotation3, Translation3, Unit, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use soave_geom::{axis_angle, laws, Arc as ArcPath, LawSpec, Path, PoseLimits, Rotation};
-use soave_motion::cartesian::{CartesianMove, CartesianOptions, OrientationMode};
+use soave_motion::cartesian::{
+    CartesianMove, CartesianOptions, OrientationMode, MIN_GRID_INTERVALS,
+};
 use soave_motion::frames::{away, near, Frames, RelativeTo};
 use soave_motion::{Error, JointState, Segment, Workspace};
 use soave_robot::{builtin, forward_kinematics, jacobian, Model, Transform};
@@ -474,6 +476,89 @@ fn acceleration_limits_slow_the_move_by_the_square_root() {
         "slowed {:.6}x by joint {:?}; {rep:?}",
         rep.slowdown, rep.slowed_by
     );
+}
+
+/// Dense peak |qd| over all joints of `mv` (10 001 samples) and the peak on the grid points of
+/// its report alone.
+fn speed_peaks(model: &Model, mv: &CartesianMove) -> (f64, f64) {
+    let mut ws = Workspace::new(model);
+    let mut out = JointState::zeros(6);
+    let (mut dense, mut on_grid) = (0.0_f64, 0.0_f64);
+    let n = 10_000;
+    for k in 0..=n {
+        mv.eval(mv.duration() * k as f64 / n as f64, &mut ws, &mut out)
+            .unwrap();
+        dense = out.qd.iter().fold(dense, |p, v| p.max(v.abs()));
+    }
+    let step = mv.report().grid_step;
+    for k in 0..mv.report().grid_points {
+        mv.eval((step * k as f64).min(mv.duration()), &mut ws, &mut out)
+            .unwrap();
+        on_grid = out.qd.iter().fold(on_grid, |p, v| p.max(v.abs()));
+    }
+    (dense, on_grid)
+}
+
+#[test]
+fn a_coarse_grid_is_refined_near_each_maximum() {
+    // A quintic linear move (bell-shaped joint speeds) whose fastest joint peaks at P with
+    // free limits; with every joint limited to P / 1.5 it must be slowed by exactly 1.5. On a
+    // grid of five intervals the grid points miss the peak, the golden-section refinement
+    // between grid neighbours finds it; on a period longer than the move the grid still has
+    // MIN_GRID_INTERVALS intervals (two end points at rest alone would show no speed).
+    let q0 = [0.0, 0.6, -2.4, 0.0, 0.8, 0.0];
+    let q1 = [0.2, 0.7, -2.3, 0.1, 0.7, 0.2];
+    let limited = |v: f64| {
+        let mut m = puma();
+        for j in m.joints_mut() {
+            j.limits.velocity = v;
+            j.limits.acceleration = 1000.0;
+        }
+        Arc::new(m)
+    };
+    let mut o = CartesianOptions::new(PoseLimits {
+        max_linear_velocity: 0.5,
+        max_linear_acceleration: 5.0,
+        max_angular_velocity: 3.0,
+        max_angular_acceleration: 30.0,
+    });
+    o.law = LawSpec::from(&laws::QuinticLaw);
+    let free = limited(100.0);
+    let target = pose_of(&free, &q1);
+    let mv = CartesianMove::linear(&free, 0, &q0, &target, &o).unwrap();
+    assert_eq!(mv.report().slowdown, 1.0);
+    let (p, _) = speed_peaks(&free, &mv);
+    let vl = p / 1.5;
+    let model = limited(vl);
+    let fine = CartesianMove::linear(&model, 0, &q0, &target, &o).unwrap();
+    for period in [0.002, fine.duration() / 5.0, 10.0 * fine.duration()] {
+        o.period = period;
+        let mv = CartesianMove::linear(&model, 0, &q0, &target, &o).unwrap();
+        let rep = mv.report();
+        let (dense, on_grid) = speed_peaks(&model, &mv);
+        eprintln!(
+            "period {period:.4}: {} grid points, {} refinements, slowed {:.9}x by {:?}; peak \
+             joint speed {:.9} of the limit (grid points alone {:.4})",
+            rep.grid_points,
+            rep.refinements,
+            rep.slowdown,
+            rep.slowed_by,
+            dense / vl,
+            on_grid / vl
+        );
+        assert_eq!(rep.slowed_by.map(|s| s.1), Some("velocity"), "{rep:?}");
+        assert!((rep.slowdown - 1.5).abs() < 1e-6, "{rep:?}");
+        assert!(rep.refinements >= 1, "{rep:?}");
+        assert!(rep.grid_points > MIN_GRID_INTERVALS, "{rep:?}");
+        assert!(
+            dense <= vl * (1.0 + 1e-7) && dense > vl * 0.9999,
+            "{dense} vs {vl}"
+        );
+        if rep.grid_points == 6 {
+            // five intervals: the peak falls between grid points, the refinement found it
+            assert!(on_grid < 0.97 * vl, "{on_grid} vs {vl}");
+        }
+    }
 }
 
 #[test]

@@ -329,6 +329,76 @@ fn reversal_blend_that_would_double_the_acceleration_is_slowed() {
 }
 
 #[test]
+fn a_blend_whose_velocities_would_add_over_the_limit_is_shortened() {
+    // Joint 0 cruises at its limit vl and decelerates at half its acceleration limit (ramp
+    // T = 2 vl / al) while the next segment, a cycloid in the same direction whose speed peaks
+    // at vl, accelerates over its first half, also T long. Overlapped in full the speeds add
+    // to vl (1 - x) + vl/2 (1 - cos pi x), x = t / T: up to 1.105 vl. The planner shortens the
+    // overlap until the sum holds the limit.
+    let m = arm();
+    let vl = m.joints()[0].limits.velocity;
+    let al = m.joints()[0].limits.acceleration;
+    let ramp = vl / (0.5 * al);
+    let naive = (0..=1000)
+        .map(|k| {
+            let x = f64::from(k) / 1000.0;
+            1.0 - x + 0.5 * (1.0 - (std::f64::consts::PI * x).cos())
+        })
+        .fold(0.0_f64, f64::max);
+    assert!(naive > 1.1, "{naive}");
+    let q0 = [-3.0, -1.5, 1.5, -1.5, -1.5, 0.0];
+    let q1 = [0.0, -1.5, 1.5, -1.5, -1.5, 0.0];
+    let plan = |end: End| {
+        let mut p = Program::new(&m, &q0).unwrap();
+        let o = MoveOptions {
+            deceleration: 50.0,
+            end,
+            ..MoveOptions::default()
+        };
+        p.joint_to(&q1, &o).unwrap();
+        // peak speed 2 h / D = vl with D = 2 ramp; peak acceleration pi vl / D = 0.785 al
+        p.push(
+            Box::new(TooFast {
+                q0: q1.to_vec(),
+                h: vl * ramp,
+                duration: 2.0 * ramp,
+            }),
+            End::Fine,
+        )
+        .unwrap();
+        p.plan().unwrap()
+    };
+    let stops = plan(End::Fine);
+    let blended = plan(End::Fly { percent: 100.0 });
+    assert!(stops.slowed().is_empty() && blended.slowed().is_empty());
+    let b = blended.blends();
+    assert_eq!(b.len(), 1);
+    let overlap = b[0].end - b[0].start;
+    assert!(
+        overlap > 0.1 * ramp && overlap < 0.99 * ramp,
+        "overlap {overlap} of the {ramp} s wanted"
+    );
+    assert!(blended.duration() < stops.duration());
+    let (v, a, jump) = dense(&blended, 1e-4);
+    eprintln!(
+        "overlap {overlap:.6} s of {ramp:.6}; peak speed {:.9} (limit {vl}), unshortened {:.4} vl; \
+         {:.4} s against {:.4} s with a stop",
+        v[0],
+        naive,
+        blended.duration(),
+        stops.duration()
+    );
+    assert!(v[0] <= vl * (1.0 + 1e-9), "{} > {vl}", v[0]);
+    // shortened just enough: the sum comes close to the limit
+    assert!(v[0] > 0.995 * vl, "{}", v[0]);
+    assert!(a[0] <= al * (1.0 + 1e-9));
+    assert!(jump <= al * 1e-4 * (1.0 + 1e-6), "jump {jump}");
+    let c = blended.certificate();
+    assert!(c.holds(1e-9), "{c:?}");
+    assert!(c.peak_velocity[0] >= v[0] * (1.0 - 1e-9));
+}
+
+#[test]
 fn pose_targets_through_configuration_and_nearest() {
     let m = arm();
     let q0 = [0.1, -1.2, 1.3, -0.4, 1.2, 0.2];

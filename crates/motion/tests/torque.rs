@@ -129,3 +129,100 @@ fn gravity_alone_over_the_limit_is_an_error_naming_move_joint_and_torque() {
         "{e}"
     );
 }
+
+/// Joint 0 of the arm on a cycloid of `h` [rad] in `duration` [s]: a segment the certificate
+/// knows only through the trait, so its torque is sampled (and refined), not bounded.
+#[derive(Debug)]
+struct Cycloid {
+    q0: Vec<f64>,
+    h: f64,
+    duration: f64,
+}
+
+impl soave_motion::Segment for Cycloid {
+    fn dof(&self) -> usize {
+        self.q0.len()
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn kind(&self) -> &'static str {
+        "cycloid"
+    }
+    fn eval(
+        &self,
+        t: f64,
+        _ws: &mut soave_motion::Workspace,
+        out: &mut soave_motion::JointState,
+    ) -> soave_motion::Result<()> {
+        let d = self.duration;
+        let x = t.clamp(0.0, d) / d;
+        let w = std::f64::consts::TAU;
+        out.q.copy_from_slice(&self.q0);
+        out.qd.fill(0.0);
+        out.qdd.fill(0.0);
+        out.jerk.fill(0.0);
+        out.q[0] += self.h * (x - (w * x).sin() / w);
+        out.qd[0] = self.h / d * (1.0 - (w * x).cos());
+        out.qdd[0] = self.h * w / (d * d) * (w * x).sin();
+        out.jerk[0] = self.h * w * w / (d * d * d) * (w * x).cos();
+        out.has_jerk = true;
+        Ok(())
+    }
+    fn breaks(&self) -> Vec<f64> {
+        vec![0.0, self.duration]
+    }
+}
+
+#[test]
+fn the_sampled_torque_of_a_segment_is_refined_between_grid_points() {
+    // UR5e joint 0 (no friction) alone on a cycloid of 0.4 rad in 1 s: its torque is M00 qdd,
+    // whose size peaks at a quarter and three quarters of the move. The control period is a
+    // third of the move, so the grid points (thirds) miss both peaks; the golden-section
+    // refinement of each joint's largest grid torque finds them.
+    let m = soave_robot::builtin("ur5e").unwrap();
+    let q0 = [0.0, -1.3, 1.6, -1.5, -1.5, 0.0];
+    let d = 1.0;
+    let mut p = Program::new(&m, &q0).unwrap();
+    p.set_period(d / 3.0).unwrap();
+    p.push(
+        Box::new(Cycloid {
+            q0: q0.to_vec(),
+            h: 0.4,
+            duration: d,
+        }),
+        End::Fine,
+    )
+    .unwrap();
+    let motion = p.plan().unwrap();
+    assert!(motion.slowed().is_empty());
+    let c = motion.certificate();
+    assert_eq!(c.torque_boxes, 0);
+    assert_eq!(c.torque_refinements, 6, "{c:?}");
+    let s = motion.sample(1e-4).unwrap();
+    let tau = soave_robot::torques_along(&m, &s.q, &s.qd, &s.qdd, soave_robot::Terms::ALL).unwrap();
+    let dense = (0..s.time.len())
+        .map(|k| tau[k * 6].abs())
+        .fold(0.0, f64::max);
+    let grid = soave_motion::Motion::sample(&motion, d / 3.0).unwrap();
+    let tg = soave_robot::torques_along(&m, &grid.q, &grid.qd, &grid.qdd, soave_robot::Terms::ALL)
+        .unwrap();
+    let on_grid = (0..grid.time.len())
+        .map(|k| tg[k * 6].abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "joint 0: certificate {:.9} N·m, 0.1 ms samples {dense:.9}, the 4 grid points {on_grid:.9}; \
+         {} torque points, {} refinements",
+        c.peak_torque[0], c.torque_points, c.torque_refinements
+    );
+    assert!(on_grid < 0.95 * dense, "{on_grid} vs {dense}");
+    assert!(
+        (c.peak_torque[0] - dense).abs() <= 1e-6 * dense,
+        "{} vs {dense}",
+        c.peak_torque[0]
+    );
+    assert!(c.torque_reached[0] == c.peak_torque[0]);
+    // 4 grid points, the inner sides of the move's two ends and of the piece's start, 6
+    // refinements of 2 + 24 points
+    assert_eq!(c.torque_points, 4 + 3 + 6 * 26, "{c:?}");
+}

@@ -721,7 +721,7 @@ impl PyMotion {
     /// peak_jerk, peak_torque (a bound over joint moves and blends), torque_reached (the largest
     /// torque computed at a point), min_position, max_position, velocity_use,
     /// acceleration_use, torque_use (peak / limit, 0 where no limit), and torque_points,
-    /// torque_boxes (ints).
+    /// torque_boxes, torque_refinements (ints).
     fn certificate<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = self.inner.certificate();
         let d = PyDict::new(py);
@@ -753,6 +753,7 @@ impl PyMotion {
         )?;
         set!(d, "torque_points", c.torque_points)?;
         set!(d, "torque_boxes", c.torque_boxes)?;
+        set!(d, "torque_refinements", c.torque_refinements)?;
         Ok(d)
     }
 }
