@@ -201,10 +201,14 @@ pub(crate) fn finite_output(
     out: &[f64],
     inputs: &[(&str, &[f64])],
 ) -> Result<()> {
-    match out.iter().position(|x| !x.is_finite()) {
-        None => Ok(()),
-        Some(k) => Err(overflowed(model, what, k, out[k], inputs)),
+    // x * 0 is ±0 for a finite x and NaN otherwise: OR-ing the bits is one branch-free pass
+    // that vectorizes (the kernels it guards take some hundred nanoseconds).
+    let bits = out.iter().fold(0u64, |b, &x| b | (x * 0.0).to_bits());
+    if bits & 0x7ff0_0000_0000_0000 == 0 {
+        return Ok(());
     }
+    let k = out.iter().position(|x| !x.is_finite()).unwrap_or(0);
+    Err(overflowed(model, what, k, out[k], inputs))
 }
 
 #[cold]
