@@ -514,6 +514,8 @@ class Motion:
         """from, start, end [s] of each blend."""
     def slowed(self) -> list[dict[str, Any]]:
         """index, factor, for_limits, for_blends of each slowed move."""
+    def unmade_blends(self) -> list[int]:
+        """The moves that asked to fly but stop at their target (the blend was not made)."""
     def certificate(self) -> dict[str, Any]:
         """Per-joint peaks (peak_torque: a bound; torque_reached: reached at a point), position
         range, uses of the limits, torque_points, torque_boxes, torque_refinements."""

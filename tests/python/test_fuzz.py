@@ -1094,7 +1094,7 @@ def _(d):
     call("Motion.sample", d["_self"].sample, **kw(d))
 
 
-for _m in ["moves", "blends", "slowed", "certificate"]:
+for _m in ["moves", "blends", "slowed", "unmade_blends", "certificate"]:
     FUZZ[f"Motion.{_m}"] = (
         st.fixed_dictionaries({"_self": pool("motions")}),
         (lambda m: lambda d: call(f"Motion.{m}", getattr(d["_self"], m)))(_m),

@@ -74,6 +74,11 @@ def test_blends_continuous_within_limits_and_faster():
             return p.plan()
 
         stops, blended = plan(None), plan(100.0)
+        assert stops.unmade_blends() == []
+        made = {b["from"] for b in blended.blends()}
+        # every fly either blends or is listed as a stop instead
+        assert sorted(made | set(blended.unmade_blends())) == list(range(len(goals) - 1))
+        assert not made & set(blended.unmade_blends())
         if blended.blends():
             assert blended.duration < stops.duration
         s = blended.sample(2.5e-4)
@@ -96,6 +101,7 @@ def test_reversal_would_double_the_acceleration_and_is_slowed():
     m = p.plan()
     assert [b["from"] for b in m.blends()] == [0]
     assert [s["index"] for s in m.slowed()] == [0, 1]
+    assert m.unmade_blends() == []
     s = m.sample(1e-4)
     assert np.abs(s["qdd"][:, 0]).max() <= amax[0] * (1 + 1e-9)
     # without the slow-down the overlap would reach twice the limit: it does reach the limit

@@ -176,6 +176,8 @@ pub struct Motion {
     slowed: Vec<Slowdown>,
     /// (move, time) where a torque, or the bound of one, is over an effort limit.
     torque_over: Vec<(usize, f64)>,
+    /// The moves that asked to fly into the next one and stop at their target instead.
+    pub(crate) unmade_blends: Vec<usize>,
 }
 
 impl Motion {
@@ -220,6 +222,7 @@ impl Motion {
             },
             slowed,
             torque_over: Vec::new(),
+            unmade_blends: Vec::new(),
         };
         m.torques()?;
         let c = &mut m.certificate;
@@ -620,6 +623,16 @@ impl Motion {
     #[must_use]
     pub fn slowed(&self) -> &[Slowdown] {
         &self.slowed
+    }
+
+    /// The moves (indices) that end with a blend (`Fly`, `FlyDistance`, `FlyCartesian`) into a
+    /// next move but stop at their target instead: no overlap kept the joint limits without
+    /// costing more time than it saved, or none kept the tool within the corner distance. The
+    /// program is then as fast as with a stop there, never slower; this says where it
+    /// happened. (The corners inside a `FlyCartesian` chain are rounded, never listed.)
+    #[must_use]
+    pub fn unmade_blends(&self) -> &[usize] {
+        &self.unmade_blends
     }
 
     /// Each move's start and end on the program's clock.

@@ -1455,7 +1455,21 @@ impl<'a> Planner<'a> {
                 });
             }
         }
-        Motion::assemble(
+        let unmade_blends = (0..n.saturating_sub(1))
+            .filter(|&i| {
+                let step = &self.steps[i];
+                let in_chain = step.group.is_some() && step.group == self.steps[i + 1].group;
+                let asked = match step.end {
+                    End::Fine => false,
+                    End::Fly { percent } => percent > 0.0,
+                    End::FlyDistance { distance } | End::FlyCartesian { distance } => {
+                        distance > 0.0
+                    }
+                };
+                asked && !in_chain && self.overlaps[i] <= 0.0
+            })
+            .collect();
+        let mut motion = Motion::assemble(
             &self.prog.model,
             &self.steps,
             self.prog.period,
@@ -1466,7 +1480,9 @@ impl<'a> Planner<'a> {
             duration,
             total,
             slowed,
-        )
+        )?;
+        motion.unmade_blends = unmade_blends;
+        Ok(motion)
     }
 }
 

@@ -311,6 +311,7 @@ fn reversal_blend_that_would_double_the_acceleration_is_slowed() {
     p.joint_to(&[0.0; 6], &MoveOptions::default()).unwrap();
     let motion = p.plan().unwrap();
     assert_eq!(motion.blends().len(), 1);
+    assert!(motion.unmade_blends().is_empty());
     let s = motion.slowed();
     assert_eq!(s.len(), 2);
     assert_eq!((s[0].index, s[1].index), (0, 1));
@@ -740,6 +741,7 @@ fn a_blend_is_never_slower_than_stopping() {
     let m = arm();
     let vl = m.joints()[0].limits.velocity;
     let q0 = [0.0, -1.5, 1.5, -1.5, -1.5, 0.0];
+    let (mut made, mut unmade) = (0, 0);
     for h in [0.2, 0.6, 1.2] {
         let plan = |end: End| {
             let mut p = Program::new(&m, &q0).unwrap();
@@ -758,6 +760,24 @@ fn a_blend_is_never_slower_than_stopping() {
         let stops = plan(End::Fine);
         let blended = plan(End::Fly { percent: 100.0 });
         assert!(blended.duration() <= stops.duration(), "h {h}");
+        assert!(stops.unmade_blends().is_empty());
+        eprintln!(
+            "h {h}: {} blends, unmade {:?}, {:.6} s against {:.6} s with a stop",
+            blended.blends().len(),
+            blended.unmade_blends(),
+            blended.duration(),
+            stops.duration()
+        );
+        if blended.blends().is_empty() {
+            // the blend was not made: the move stops, named, and the program is the stop's
+            assert_eq!(blended.unmade_blends(), &[0], "h {h}");
+            assert_eq!(blended.duration(), stops.duration(), "h {h}");
+            unmade += 1;
+        } else {
+            assert!(blended.unmade_blends().is_empty(), "h {h}");
+            assert!(blended.duration() < stops.duration(), "h {h}");
+            made += 1;
+        }
         assert!(blended.certificate().holds(1e-9), "h {h}");
         let (_, a, _) = dense(&blended, 2.5e-4);
         assert!(
@@ -765,6 +785,8 @@ fn a_blend_is_never_slower_than_stopping() {
             "h {h}"
         );
     }
+    // at these sizes the slowed ramps of the reversal always cost more than the overlap saves
+    assert_eq!((made, unmade), (0, 3));
 }
 
 #[test]

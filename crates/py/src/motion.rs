@@ -717,6 +717,12 @@ impl PyMotion {
         Ok(l)
     }
 
+    /// The moves (indices) that asked to fly into the next one but stop at their target: no
+    /// blend held the limits without costing more time than it saved.
+    fn unmade_blends(&self) -> Vec<usize> {
+        self.inner.unmade_blends().to_vec()
+    }
+
     /// The limit certificate: dict of per-joint arrays peak_velocity, peak_acceleration,
     /// peak_jerk, peak_torque (a bound over joint moves and blends), torque_reached (the largest
     /// torque computed at a point), min_position, max_position, velocity_use,
