@@ -197,6 +197,12 @@ fn r3_division_overflow_and_domains() {
         err_line(&r),
         "t.pdl:4:8: runtime error R3: ROUND(3000000000) = 3000000000 is outside the INTEGER range -2147483648..2147483647"
     );
+    // A motion setting out of its range stops the run where it is stored, never clamped.
+    let (r, _) = run("PROGRAM t\nBEGIN\n  $PROG_SPD_OVR := 0\nEND t\n");
+    assert_eq!(
+        err_line(&r),
+        "t.pdl:3:3: runtime error R3: 0 is not allowed for $PROG_SPD_OVR: an override is 1..100 %"
+    );
 }
 
 #[test]

@@ -153,7 +153,8 @@ impl Interp<'_, '_> {
             base: self.modal_pos(with, "$BASE").to_transform(),
             tool: self.modal_pos(with, "$TOOL").to_transform(),
             uframe: self.modal_pos(with, "$UFRAME").to_transform(),
-            queue_depth: self.modal_num(with, "$NUM_MB_AHEAD").max(1.0) as usize,
+            // Read-only (C8), so always its default, 3.
+            queue_depth: self.modal_num(with, "$NUM_MB_AHEAD") as usize,
         }
     }
 
