@@ -344,14 +344,14 @@ pub enum ExprKind {
     /// arguments.
     Name {
         /// The name.
-        ident: Ident,
+        ident: Box<Ident>,
         /// What it denotes.
         res: Res,
     },
     /// A predefined variable `$NAME` (upper-case, with `$`).
     SysVar {
         /// The name.
-        name: String,
+        name: Box<str>,
         /// What it denotes ([`Res::SysVar`] once checked).
         res: Res,
     },
@@ -367,12 +367,12 @@ pub enum ExprKind {
         /// The record, node, or `$ARM_DATA[n]`.
         base: Box<Expr>,
         /// The field.
-        field: Ident,
+        field: Box<Ident>,
     },
     /// `f(args)`.
     Call {
         /// The routine or built-in.
-        callee: Ident,
+        callee: Box<Ident>,
         /// Arguments.
         args: Vec<Expr>,
         /// What `callee` denotes.
@@ -552,14 +552,14 @@ pub enum StmtKind {
     /// `target := value`
     Assign {
         /// A designator.
-        target: Expr,
+        target: Box<Expr>,
         /// The value.
-        value: Expr,
+        value: Box<Expr>,
     },
     /// A routine or built-in procedure call (a bare name, or `name(args)`).
     Call {
         /// The routine or built-in.
-        callee: Ident,
+        callee: Box<Ident>,
         /// Arguments.
         args: Vec<Expr>,
         /// What `callee` denotes.
@@ -568,7 +568,7 @@ pub enum StmtKind {
     /// `IF c THEN … [ELSE …] ENDIF`
     If {
         /// Condition.
-        cond: Expr,
+        cond: Box<Expr>,
         /// THEN part.
         then: Vec<Stmt>,
         /// ELSE part.
@@ -577,7 +577,7 @@ pub enum StmtKind {
     /// `WHILE c DO … ENDWHILE`
     While {
         /// Condition.
-        cond: Expr,
+        cond: Box<Expr>,
         /// Body.
         body: Vec<Stmt>,
     },
@@ -586,16 +586,16 @@ pub enum StmtKind {
         /// Body.
         body: Vec<Stmt>,
         /// Exit condition.
-        cond: Expr,
+        cond: Box<Expr>,
     },
     /// `FOR v := a TO|DOWNTO b DO … ENDFOR`
     For {
         /// The loop variable (a name expression).
-        var: Expr,
+        var: Box<Expr>,
         /// First value.
-        from: Expr,
+        from: Box<Expr>,
         /// Last value.
-        to: Expr,
+        to: Box<Expr>,
         /// DOWNTO.
         down: bool,
         /// Body.
@@ -604,39 +604,39 @@ pub enum StmtKind {
     /// `SELECT e OF CASE (…): … [ELSE: …] ENDSELECT`
     Select {
         /// The selector.
-        expr: Expr,
+        expr: Box<Expr>,
         /// The cases.
         cases: Vec<Case>,
         /// The ELSE part.
         els: Option<Vec<Stmt>>,
     },
     /// `WAIT FOR c`
-    WaitFor(Expr),
+    WaitFor(Box<Expr>),
     /// `DELAY ms`
-    Delay(Expr),
+    Delay(Box<Expr>),
     /// `PAUSE`
     Pause,
     /// `WAIT sem`
-    WaitSem(Expr),
+    WaitSem(Box<Expr>),
     /// `SIGNAL sem`
-    Signal(Expr),
+    Signal(Box<Expr>),
     /// `CANCEL sem`
-    CancelSem(Expr),
+    CancelSem(Box<Expr>),
     /// `OPEN|CLOSE|RELAX HAND n [FOR ARM[m]]`
     Hand {
         /// Which action.
         action: HandAction,
         /// The hand number (`None`: missing, C16; in lenient mode hand 1).
-        hand: Option<Expr>,
+        hand: Option<Box<Expr>>,
         /// `FOR ARM[m]`.
-        arm: Option<Expr>,
+        arm: Option<Box<Expr>>,
     },
     /// A motion.
     Move(Box<Move>),
     /// A condition handler definition.
     Condition {
         /// Its number.
-        number: Expr,
+        number: Box<Expr>,
         /// NODISABLE.
         nodisable: bool,
         /// The WHEN parts.
@@ -647,24 +647,24 @@ pub enum StmtKind {
         /// ENABLE (true) or DISABLE.
         enable: bool,
         /// The condition number.
-        number: Expr,
+        number: Box<Expr>,
     },
     /// `WRITE [lun] (items)`
     Write {
         /// LUN_CRT / LUN_TP (default LUN_CRT).
-        lun: Option<Expr>,
+        lun: Option<Box<Expr>>,
         /// Items.
         items: Vec<Expr>,
     },
     /// `PULSE $DOUT[n], ms`
     Pulse {
         /// The output.
-        target: Expr,
+        target: Box<Expr>,
         /// Duration [ms].
-        ms: Expr,
+        ms: Box<Expr>,
     },
     /// `RETURN [(e)]`
-    Return(Option<Expr>),
+    Return(Option<Box<Expr>>),
     /// `EXIT CYCLE`
     ExitCycle,
     /// `BREAK`
@@ -684,6 +684,40 @@ pub enum StmtKind {
         /// DETACH.
         detach: bool,
         /// The arm.
-        arm: Expr,
+        arm: Box<Expr>,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Expr, Ident, Stmt};
+
+    /// A 10 000-line program holds about 10^5 expressions and 10^4 statements: the tree's size
+    /// is mostly these two structs (issue 10: they were 176 and 584 bytes, an 18 MB tree whose
+    /// fresh pages cost more than checking it). Large, rare parts are boxed; keep it so.
+    #[test]
+    fn tree_nodes_stay_small() {
+        let (stmt, expr, ident) = (
+            std::mem::size_of::<Stmt>(),
+            std::mem::size_of::<Expr>(),
+            std::mem::size_of::<Ident>(),
+        );
+        assert!(
+            stmt <= 88,
+            "size_of::<Stmt>() = {stmt} bytes, at most 88 allowed"
+        );
+        assert!(
+            expr <= 96,
+            "size_of::<Expr>() = {expr} bytes, at most 96 allowed"
+        );
+        assert!(
+            ident <= 72,
+            "size_of::<Ident>() = {ident} bytes, at most 72 allowed"
+        );
+        let ty = std::mem::size_of::<crate::types::Type>();
+        assert!(
+            ty <= 16,
+            "size_of::<Type>() = {ty} bytes, at most 16 allowed"
+        );
+    }
 }

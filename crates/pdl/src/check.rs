@@ -302,7 +302,7 @@ impl Checker {
                     }
                     d.push(*n as u32);
                 }
-                Type::Array(Box::new(el), d)
+                Type::Array(Box::new((el, d)))
             }
             TypeExprKind::Path(id) => match self.type_names.get(&id.key) {
                 Some(&i) if self.types[i].kind == TypeDefKind::NodeDef => Type::Path(i),
@@ -956,11 +956,11 @@ impl Checker {
                             span,
                             format!("{word} HAND without a hand number: hand 1 assumed"),
                         );
-                        *hand = Some(Expr {
+                        *hand = Some(Box::new(Expr {
                             kind: ExprKind::Int(1),
                             span,
                             ty: Type::Integer,
-                        });
+                        }));
                     }
                     None => self.error_hint(
                         "C16",
@@ -1637,7 +1637,8 @@ impl Checker {
                     self.want(ix, &Type::Integer, "an index");
                 }
                 match bt {
-                    Type::Array(el, dims) => {
+                    Type::Array(a) => {
+                        let (el, dims) = *a;
                         if dims.len() != indices.len() {
                             self.error(
                                 "C7",
@@ -1649,7 +1650,7 @@ impl Checker {
                                 ),
                             );
                         }
-                        *el
+                        el
                     }
                     Type::JointPos(_) if indices.len() == 1 => Type::Real,
                     Type::NodeList(i) if indices.len() == 1 => Type::Node(i),
@@ -1711,7 +1712,7 @@ impl Checker {
                     },
                     Type::XtndPos(_) if key == "POS" => Type::Position,
                     Type::XtndPos(_) if key == "AUX" => {
-                        Type::Array(Box::new(Type::Real), vec![MAX_AXES])
+                        Type::Array(Box::new((Type::Real, vec![MAX_AXES])))
                     }
                     t if t.is_error() => Type::Error,
                     t => {

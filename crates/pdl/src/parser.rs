@@ -884,14 +884,14 @@ impl Parser<'_> {
             Some("WAIT") => {
                 self.bump();
                 if self.eat_kw("FOR") {
-                    Ok(StmtKind::WaitFor(self.expr()?))
+                    Ok(StmtKind::WaitFor(Box::new(self.expr()?)))
                 } else {
-                    Ok(StmtKind::WaitSem(self.designator()?))
+                    Ok(StmtKind::WaitSem(Box::new(self.designator()?)))
                 }
             }
             Some("DELAY") => {
                 self.bump();
-                Ok(StmtKind::Delay(self.expr()?))
+                Ok(StmtKind::Delay(Box::new(self.expr()?)))
             }
             Some("PAUSE") => {
                 self.bump();
@@ -899,7 +899,7 @@ impl Parser<'_> {
             }
             Some("SIGNAL") => {
                 self.bump();
-                Ok(StmtKind::Signal(self.designator()?))
+                Ok(StmtKind::Signal(Box::new(self.designator()?)))
             }
             Some("OPEN" | "CLOSE" | "RELAX") => {
                 self.bump();
@@ -919,7 +919,11 @@ impl Parser<'_> {
                 } else {
                     None
                 };
-                Ok(StmtKind::Hand { action, hand, arm })
+                Ok(StmtKind::Hand {
+                    action,
+                    hand: hand.map(Box::new),
+                    arm: arm.map(Box::new),
+                })
             }
             Some("ENABLE" | "DISABLE") => {
                 self.bump();
@@ -929,7 +933,7 @@ impl Parser<'_> {
                 self.expect_sym("]")?;
                 Ok(StmtKind::EnableCondition {
                     enable: word.as_deref() == Some("ENABLE"),
-                    number,
+                    number: Box::new(number),
                 })
             }
             Some("WRITE") => {
@@ -939,7 +943,7 @@ impl Parser<'_> {
                     let sp = id.span;
                     Some(expr(
                         ExprKind::Name {
-                            ident: id,
+                            ident: Box::new(id),
                             res: Res::Unresolved,
                         },
                         sp,
@@ -950,21 +954,27 @@ impl Parser<'_> {
                 self.expect_sym("(")?;
                 let items = self.expr_list(")")?;
                 self.expect_sym(")")?;
-                Ok(StmtKind::Write { lun, items })
+                Ok(StmtKind::Write {
+                    lun: lun.map(Box::new),
+                    items,
+                })
             }
             Some("PULSE") => {
                 self.bump();
                 let target = self.designator()?;
                 self.expect_sym(",")?;
                 let ms = self.expr()?;
-                Ok(StmtKind::Pulse { target, ms })
+                Ok(StmtKind::Pulse {
+                    target: Box::new(target),
+                    ms: Box::new(ms),
+                })
             }
             Some("RETURN") => {
                 self.bump();
                 if self.at_eol() {
                     Ok(StmtKind::Return(None))
                 } else {
-                    Ok(StmtKind::Return(Some(self.expr()?)))
+                    Ok(StmtKind::Return(Some(Box::new(self.expr()?))))
                 }
             }
             Some("EXIT") => {
@@ -986,7 +996,7 @@ impl Parser<'_> {
                     self.bump();
                     Ok(StmtKind::CancelAll)
                 } else {
-                    Ok(StmtKind::CancelSem(self.designator()?))
+                    Ok(StmtKind::CancelSem(Box::new(self.designator()?)))
                 }
             }
             Some("LOCK") => {
@@ -1007,7 +1017,7 @@ impl Parser<'_> {
                 let arm = self.bracketed()?;
                 Ok(StmtKind::Attach {
                     detach: word.as_deref() == Some("DETACH"),
-                    arm,
+                    arm: Box::new(arm),
                 })
             }
             Some("GOTO") => Err(self.err(t.span, "GOTO is outside the subset (spec §1)")),
@@ -1032,7 +1042,10 @@ impl Parser<'_> {
         if self.at_sym(":=") {
             self.bump();
             let value = self.expr()?;
-            return Ok(StmtKind::Assign { target, value });
+            return Ok(StmtKind::Assign {
+                target: Box::new(target),
+                value: Box::new(value),
+            });
         }
         if self.at_sym("=") {
             let sp = self.peek().span;
@@ -1134,7 +1147,11 @@ impl Parser<'_> {
             None
         };
         self.close("ENDIF", "IF", open)?;
-        Ok(StmtKind::If { cond, then, els })
+        Ok(StmtKind::If {
+            cond: Box::new(cond),
+            then,
+            els,
+        })
     }
 
     fn while_stmt(&mut self) -> P<StmtKind> {
@@ -1144,7 +1161,10 @@ impl Parser<'_> {
             .unwrap_or_else(|| Self::error_expr(open));
         let body = self.inner(&["ENDWHILE"]);
         self.close("ENDWHILE", "WHILE", open)?;
-        Ok(StmtKind::While { cond, body })
+        Ok(StmtKind::While {
+            cond: Box::new(cond),
+            body,
+        })
     }
 
     fn repeat_stmt(&mut self) -> P<StmtKind> {
@@ -1163,7 +1183,10 @@ impl Parser<'_> {
             self.block_end_error("UNTIL", "REPEAT", open);
             Self::error_expr(open)
         };
-        Ok(StmtKind::Repeat { body, cond })
+        Ok(StmtKind::Repeat {
+            body,
+            cond: Box::new(cond),
+        })
     }
 
     fn for_stmt(&mut self) -> P<StmtKind> {
@@ -1173,7 +1196,7 @@ impl Parser<'_> {
             let id = p.ident("the loop variable")?;
             let var = expr(
                 ExprKind::Name {
-                    ident: id.clone(),
+                    ident: Box::new(id.clone()),
                     res: Res::Unresolved,
                 },
                 id.span,
@@ -1195,9 +1218,9 @@ impl Parser<'_> {
         self.close("ENDFOR", "FOR", open)?;
         let (var, from, to, down) = head.ok_or(Fail)?;
         Ok(StmtKind::For {
-            var,
-            from,
-            to,
+            var: Box::new(var),
+            from: Box::new(from),
+            to: Box::new(to),
             down,
             body,
         })
@@ -1244,7 +1267,7 @@ impl Parser<'_> {
         }
         self.close("ENDSELECT", "SELECT", open)?;
         Ok(StmtKind::Select {
-            expr: e,
+            expr: Box::new(e),
             cases,
             els,
         })
@@ -1297,7 +1320,7 @@ impl Parser<'_> {
         self.close("ENDCONDITION", "CONDITION", open)?;
         let (number, nodisable) = head.ok_or(Fail)?;
         Ok(StmtKind::Condition {
-            number,
+            number: Box::new(number),
             nodisable,
             whens,
         })
@@ -1320,7 +1343,7 @@ impl Parser<'_> {
         let sp = id.span;
         let path = expr(
             ExprKind::Name {
-                ident: id,
+                ident: Box::new(id),
                 res: Res::Unresolved,
             },
             sp,
@@ -1718,7 +1741,7 @@ impl Parser<'_> {
                 self.bump();
                 expr(
                     ExprKind::SysVar {
-                        name: s.clone(),
+                        name: s.as_str().into(),
                         res: Res::Unresolved,
                     },
                     t.span,
@@ -1732,7 +1755,7 @@ impl Parser<'_> {
                     let close = self.expect_sym(")")?;
                     return Ok(expr(
                         ExprKind::Call {
-                            callee: id,
+                            callee: Box::new(id),
                             args,
                             res: Res::Unresolved,
                         },
@@ -1741,7 +1764,7 @@ impl Parser<'_> {
                 }
                 expr(
                     ExprKind::Name {
-                        ident: id,
+                        ident: Box::new(id),
                         res: Res::Unresolved,
                     },
                     t.span,
@@ -1786,7 +1809,7 @@ impl Parser<'_> {
                 e = expr(
                     ExprKind::Field {
                         base: Box::new(e),
-                        field,
+                        field: Box::new(field),
                     },
                     span,
                 );

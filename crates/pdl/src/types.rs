@@ -30,8 +30,9 @@ pub enum Type {
     XtndPos(Option<u32>),
     /// `{e1, …, en}` of numbers: assignable to a JOINTPOS.
     Aggregate(u32),
-    /// ARRAY[dims] OF element.
-    Array(Box<Type>, Vec<u32>),
+    /// ARRAY[dims] OF element: `(element, dims)`, boxed so that every expression's type stays
+    /// small.
+    Array(Box<(Type, Vec<u32>)>),
     /// A RECORD: index into the program's types.
     Record(usize),
     /// A PATH node of a NODEDEF: index into the program's types.
@@ -100,7 +101,8 @@ impl fmt::Display for Type {
             Type::XtndPos(None) => f.write_str("XTNDPOS"),
             Type::XtndPos(Some(a)) => write!(f, "XTNDPOS FOR ARM[{a}]"),
             Type::Aggregate(n) => write!(f, "a list of {n} values"),
-            Type::Array(t, d) => {
+            Type::Array(a) => {
+                let (t, d) = &**a;
                 let dims: Vec<String> = d.iter().map(u32::to_string).collect();
                 write!(f, "ARRAY[{}] OF {t}", dims.join(", "))
             }

@@ -82,7 +82,7 @@ fn real(x: f64, span: Span, what: &str) -> R<Value> {
 pub(crate) fn describe(e: &Expr) -> String {
     match &e.kind {
         ExprKind::Name { ident, .. } => ident.text.clone(),
-        ExprKind::SysVar { name, .. } => name.clone(),
+        ExprKind::SysVar { name, .. } => name.to_string(),
         ExprKind::Index { base, indices } => {
             let ix: Vec<String> = indices
                 .iter()
@@ -335,7 +335,8 @@ impl Interp<'_, '_> {
             ExprKind::Index { base, indices } => {
                 let mut p = self.place(base)?;
                 match &base.ty {
-                    Type::Array(_, dims) => {
+                    Type::Array(a) => {
+                        let dims = &a.1;
                         let mut flat = 0usize;
                         for (ix, (d, ie)) in dims.iter().zip(indices).enumerate() {
                             let i = self.eval_int(ie)?;

@@ -65,7 +65,7 @@ impl Interp<'_, '_> {
             }
             | ExprKind::Index { .. }
             | ExprKind::Field { .. } => Some(describe(e)),
-            ExprKind::SysVar { name, .. } => Some(name.clone()),
+            ExprKind::SysVar { name, .. } => Some(name.to_string()),
             _ => None,
         }
     }

@@ -164,7 +164,8 @@ impl Value {
     #[must_use]
     pub fn initial(t: &Type, program: &Program) -> Value {
         match t {
-            Type::Array(el, dims) => {
+            Type::Array(a) => {
+                let (el, dims) = &**a;
                 let n: usize = dims.iter().map(|d| *d as usize).product();
                 let e = Value::initial(el, program);
                 Value::Array(vec![e; n])
