@@ -51,6 +51,11 @@ pub struct RunArgs {
     /// Also write the HTML report of the run, DIR/report.html (as `soave view DIR`).
     #[arg(long)]
     pub report: bool,
+    /// Time every joint move that stops by TOPP along its straight line (velocity,
+    /// acceleration and effort limits) instead of the trapezoid slowed uniformly; summary.json
+    /// then tells the time saved (`time_optimal`).
+    #[arg(long)]
+    pub time_optimal: bool,
 }
 
 /// The variable file: the one given, else `stem.lsv` or a text `stem.var` beside the program.
@@ -175,6 +180,7 @@ pub fn run(a: RunArgs) -> Result<()> {
     let model = Arc::new(model);
     let mut arm = soave_pdl::sim::SimArm::at_home(Arc::clone(&model), soave_traj::DEFAULT_PERIOD)
         .map_err(|e| anyhow::anyhow!("--robot {}: {e}", a.robot))?;
+    arm.set_time_optimal(a.time_optimal);
     let result = soave_pdl::run(program, &mut arm, &run_options);
     print!("{}", result.output);
 
@@ -191,6 +197,7 @@ pub fn run(a: RunArgs) -> Result<()> {
                 .map_or_else(|_| a.robot.clone(), |p| p.display().to_string()),
         );
     }
+    report.summary.time_optimal = arm.time_optimal_use();
     let written = output::write_dir(&out, &result, &report)?;
     if let Some(p) = &a.plot {
         crate::plot::write(p, &figure(&report, &model, &shown))?;

@@ -350,3 +350,42 @@ fn a_urdf_arm_and_a_plot() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn time_optimal_writes_what_topp_saved_to_the_summary() {
+    let dir = scratch("topp");
+    std::fs::write(
+        dir.join("topp.pdl"),
+        "PROGRAM topp\nVAR a, b : JOINTPOS\nBEGIN\n  MOVE TO a\n  MOVE TO b\nEND topp\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("topp.lsv"),
+        "a             JNTP Arm: 1 Ax: 6 Priv\n  1: 60 2: 40 3: -60 4: 20 5: 30 6: 10\nb             JNTP Arm: 1 Ax: 6 Priv\n  1: -30 2: 20 3: -40 4: 0 5: 15 6: 0\n",
+    )
+    .unwrap();
+    let plain = run_in(&dir, &["topp.pdl", "--out", "u"]);
+    assert_eq!(plain.status.code(), Some(0), "{}", text(&plain.stderr));
+    assert!(json(&dir.join("u/summary.json"))
+        .get("time_optimal")
+        .is_none());
+    let out = run_in(&dir, &["topp.pdl", "--out", "t", "--time-optimal"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let s = json(&dir.join("t/summary.json"));
+    let t = &s["time_optimal"];
+    eprintln!("{t}");
+    assert_eq!(t["moves"], 2, "{t}");
+    let f = |k: &str| t[k].as_f64().unwrap();
+    assert!(f("duration_uniform") > 1.0, "{t}");
+    assert!(
+        f("duration_optimal") <= f("duration_uniform") + 1e-12,
+        "{t}"
+    );
+    assert!(f("duration_optimal") <= f("duration_topp") + 1e-12, "{t}");
+    assert!(
+        (f("saved") - (f("duration_uniform") - f("duration_optimal"))).abs() < 1e-12,
+        "{t}"
+    );
+    assert_eq!(s["limits_held"], true);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

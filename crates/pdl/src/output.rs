@@ -299,6 +299,11 @@ pub struct Summary {
     /// Whether every joint stayed within its position, velocity, acceleration and torque
     /// limits (to [`LIMIT_TOLERANCE`]).
     pub limits_held: bool,
+    /// With `soave run --time-optimal`: the joint moves timed by TOPP and their durations
+    /// under both timings ([`crate::sim::TimeOptimalUse`]); absent otherwise. [`Report::new`]
+    /// leaves it empty; the caller that set the arm's option sets it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_optimal: Option<crate::sim::TimeOptimalUse>,
 }
 
 /// The headline of a runtime error: `file:line:col: runtime error CODE: message`.
@@ -442,6 +447,7 @@ impl Report {
             samples: trajectory.len(),
             joints,
             limits_held,
+            time_optimal: None,
         };
         Ok(Report {
             trajectory,

@@ -29,12 +29,15 @@ use crate::arm::{
 use soave_geom::PoseLimits;
 use soave_motion::cartesian::{CartesianMove, CartesianOptions, OrientationMode};
 use soave_motion::frames::{self, Frames, RelativeTo};
+use soave_motion::TimeOptimal;
 use soave_motion::{
     End, JointLimitsView, JointMove, JointState, Motion, MoveOptions, ProfileKind, Program,
     Segment, Workspace,
 };
 use soave_robot::nalgebra::Vector3;
 use soave_robot::{Configuration, JointKind, Model, Transform};
+use soave_topp::{JointPath, Limits, Options as ToppOptions, Torque};
+use soave_traj::PiecewisePolynomial;
 use std::sync::Arc;
 
 /// Time constant of the simulated servo [s]: the tracking error at speed `v` is `tau v`, and it
@@ -178,6 +181,10 @@ struct Rec {
     settle: f64,
     /// The plan of its blends (`None`: it runs alone, as its segment).
     plan: Option<PlanRef>,
+    /// For a move TOPP timed ([`SimArm::set_time_optimal`]): its duration under the uniform
+    /// timing (synchronized trapezoid, slowed uniformly for the effort limits) and under TOPP
+    /// [s]; it runs the shorter.
+    uniform: Option<(f64, f64)>,
 }
 
 /// A run of moves each of which (but the last) blends into the next.
@@ -260,6 +267,27 @@ pub struct SimArm {
     chains: Vec<Chain>,
     ws: Workspace,
     state: JointState,
+    /// Whether joint moves that stop are timed by TOPP ([`SimArm::set_time_optimal`]).
+    time_optimal: bool,
+}
+
+/// What TOPP timing saved over a run ([`SimArm::time_optimal_use`]; `time_optimal` in
+/// summary.json).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TimeOptimalUse {
+    /// Joint moves that stop, timed both ways.
+    pub moves: usize,
+    /// Those that run TOPP's timing (the others keep the uniform one, where TOPP's sound
+    /// bounds on friction make it no shorter).
+    pub moves_optimal: usize,
+    /// Their total duration under the uniform timing [s].
+    pub duration_uniform: f64,
+    /// Their total duration under TOPP [s].
+    pub duration_topp: f64,
+    /// Their total duration as run: the shorter of the two per move [s].
+    pub duration_optimal: f64,
+    /// `duration_uniform - duration_optimal` [s].
+    pub saved: f64,
 }
 
 /// The home posture used when the caller gives none: for the PUMA 560 `(0, 0.8, -0.8, 0, 0.5,
@@ -534,6 +562,7 @@ impl SimArm {
             chains: Vec::new(),
             ws,
             state,
+            time_optimal: false,
         })
     }
 
@@ -595,6 +624,100 @@ impl SimArm {
             }
         }
         self.cart_acc = [linear, angular];
+        Ok(())
+    }
+
+    /// Times every joint move that stops (one that does not ask to fly and that no earlier
+    /// move blends into) by TOPP along its straight joint-space line instead of the
+    /// synchronized trapezoid slowed uniformly for the effort limits: under the model's
+    /// velocity limits times the speed override, its acceleration limits times the lower of the
+    /// acceleration and deceleration overrides, and its effort limits (friction included).
+    /// Blended and Cartesian moves keep their timing. Off by default.
+    pub fn set_time_optimal(&mut self, on: bool) {
+        self.time_optimal = on;
+    }
+
+    /// The joint moves that stop so far and their durations under both timings; `None` unless
+    /// [`SimArm::set_time_optimal`] is on.
+    #[must_use]
+    pub fn time_optimal_use(&self) -> Option<TimeOptimalUse> {
+        if !self.time_optimal {
+            return None;
+        }
+        let mut u = TimeOptimalUse {
+            moves: 0,
+            moves_optimal: 0,
+            duration_uniform: 0.0,
+            duration_topp: 0.0,
+            duration_optimal: 0.0,
+            saved: 0.0,
+        };
+        for r in &self.recs {
+            if let Some((uniform, topp)) = r.uniform {
+                u.moves += 1;
+                u.moves_optimal += usize::from(topp < uniform);
+                u.duration_uniform += uniform;
+                u.duration_topp += topp;
+                u.duration_optimal += r.seg.duration();
+            }
+        }
+        u.saved = u.duration_uniform - u.duration_optimal;
+        Some(u)
+    }
+
+    /// Replaces the uniform timing of a joint move that runs alone and stops by its TOPP
+    /// timing along the same straight line, slowed as the final plan would slow it where that
+    /// plan's certificate finds a limit exceeded between TOPP's grid points.
+    fn time_optimally(&self, rec: &mut Rec, qi: &[f64], s: &MoveSettings) -> Result<(), ArmFault> {
+        if qi == rec.qf.as_slice() {
+            return Ok(());
+        }
+        let label = rec.label.clone();
+        let (mut v, mut a) = self
+            .model
+            .kinematic_limits()
+            .map_err(|e| robot_fault(&label, &e))?;
+        let ka = s.acc_override.min(s.dec_override) / 100.0;
+        v.iter_mut().for_each(|x| *x *= s.speed_override / 100.0);
+        a.iter_mut().for_each(|x| *x *= ka);
+        let lift = |e: &dyn std::fmt::Display| {
+            ArmFault::new(
+                CODE_SETTING,
+                format!("the move to {label} cannot be timed by TOPP: {e}"),
+            )
+        };
+        let lines = qi
+            .iter()
+            .zip(&rec.qf)
+            .map(|(x, y)| PiecewisePolynomial::new(vec![0.0, 1.0], 2, vec![*x, y - x]))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| lift(&e))?;
+        let path = JointPath::new(&lines).map_err(|e| lift(&e))?;
+        let mut limits = Limits::symmetric(&v, &a).map_err(|e| lift(&e))?;
+        if self.model.effort_limits().iter().any(|e| e.is_finite()) {
+            let torque = Torque::from_model((*self.model).clone(), true).map_err(|e| lift(&e))?;
+            limits = limits.with_torque(torque);
+        }
+        let topp = TimeOptimal::new(&path, &limits, &ToppOptions::default())
+            .map_err(|e| motion_fault(&label, &e))?;
+        let mut seg: Arc<dyn Segment> = Arc::new(topp);
+        let mut p = Program::with_shared_model(Arc::clone(&self.model), qi)
+            .and_then(|mut p| p.set_period(self.period).map(|()| p))
+            .map_err(|e| motion_fault(&label, &e))?;
+        let m = p
+            .push(Box::new(Shared(Arc::clone(&seg))), End::Fine)
+            .and_then(|_| p.plan())
+            .map_err(|e| motion_fault(&label, &e))?;
+        if let Some(k) = m.slowed().iter().find(|x| x.index == 0).map(|x| x.factor) {
+            seg = Arc::new(Scaled { seg, k });
+        }
+        // TOPP bounds the friction soundly but not tightly (Coulomb friction of either sign at
+        // rest, viscous friction by a chord): where that makes it slower than the uniform
+        // timing, whose torque the certificate bounds exactly, the move keeps the uniform one
+        rec.uniform = Some((rec.seg.duration(), seg.duration()));
+        if seg.duration() < rec.seg.duration() {
+            (rec.seg, rec.joint, rec.linear) = (seg, None, None);
+        }
         Ok(())
     }
 
@@ -1186,6 +1309,7 @@ impl Arm for SimArm {
             blends: false,
             settle: 0.0,
             plan: None,
+            uniform: None,
         };
         let queued = self.room_at(now, s.queue_depth);
         let index = self.recs.len();
@@ -1259,6 +1383,9 @@ impl Arm for SimArm {
             chain.last = index;
         } else {
             self.plan_alone(&mut rec, &qi, s)?;
+            if self.time_optimal && cmd.kind == MoveKind::Joint && matches!(rec.end, End::Fine) {
+                self.time_optimally(&mut rec, &qi, s)?;
+            }
             self.stop_last()?;
             let prev_finish = self.recs.last().map_or(0.0, |r| r.finish);
             let start = queued.max(self.free_at());

@@ -1322,3 +1322,94 @@ fn fly_cart_between_linear_moves_keeps_the_tool_speed() {
     assert!(close(dmin, 0.02 * (2f64.sqrt() - 1.0), 1e-6), "{dmin}");
     assert_eq!(mo.blends().len(), 1);
 }
+
+/// The PUMA with joint 1's effort limit at its Coulomb friction plus `share` of the rest of
+/// what the uniform move from home to `q` needs.
+fn weak_puma(q: &[f64], share: f64) -> Arc<Model> {
+    let base = puma();
+    let mut p = Program::new(&base, &home()).unwrap();
+    p.joint_to(q, &MoveOptions::default()).unwrap();
+    let peak = p.plan().unwrap().certificate().peak_torque[0];
+    let mut weak = (*base).clone();
+    let f = weak.joints()[0].friction;
+    let coulomb = f.coulomb_positive.max(-f.coulomb_negative);
+    weak.joints_mut()[0].limits.effort = coulomb + share * (peak - coulomb);
+    Arc::new(weak)
+}
+
+#[test]
+fn time_optimal_beats_uniform_scaling_where_the_torque_binds() {
+    let weak = weak_puma(&Q2, 0.6);
+    let mv = cmd(MoveKind::Joint, joints(&Q2), false, false);
+    let mut uniform = SimArm::at_home(Arc::clone(&weak), 0.002).unwrap();
+    assert_eq!(uniform.time_optimal_use(), None);
+    let u = uniform.queue(0.0, &mv).unwrap();
+    let mut arm = SimArm::at_home(Arc::clone(&weak), 0.002).unwrap();
+    arm.set_time_optimal(true);
+    let t = arm.queue(0.0, &mv).unwrap();
+    let back = arm
+        .queue(
+            t.resume_at,
+            &cmd(MoveKind::Joint, joints(&home()), false, false),
+        )
+        .unwrap();
+    eprintln!("uniform {:.6} s, TOPP {:.6} s", u.end, t.end);
+    assert!(t.end < 0.97 * u.end, "TOPP {} vs uniform {}", t.end, u.end);
+    let used = arm.time_optimal_use().unwrap();
+    // back home, TOPP's sound friction bounds make it slower than the uniform timing (6.83
+    // against 6.42 s when measured): that move keeps the uniform one
+    assert_eq!((used.moves, used.moves_optimal), (2, 1), "{used:?}");
+    let back_uniform = used.duration_uniform - u.end;
+    let back_topp = used.duration_topp - t.end;
+    eprintln!("back home: uniform {back_uniform:.6} s, TOPP {back_topp:.6} s");
+    assert!(back_topp > back_uniform, "{used:?}");
+    assert!(close(back.end - back.start, back_uniform, 1e-9), "{used:?}");
+    assert!(
+        close(used.duration_optimal, t.end + back_uniform, 1e-9),
+        "{used:?}"
+    );
+    assert!(close(used.saved, u.end - t.end, 1e-9), "{used:?}");
+    assert!(close(
+        used.duration_uniform - used.duration_optimal,
+        used.saved,
+        1e-12
+    ));
+    let rec = arm.finish().unwrap();
+    // the final plan keeps the times given while queueing, and no limit is exceeded
+    assert!(
+        close(rec.moves[0].end, t.end, 1e-9),
+        "{:?} {t:?}",
+        rec.moves
+    );
+    assert!(close(rec.moves[1].start, back.start, 1e-9) && close(rec.moves[1].end, back.end, 1e-9));
+    let c = rec.motion.unwrap().certificate().clone();
+    assert!(c.holds(soave_pdl::output::LIMIT_TOLERANCE), "{c:?}");
+    assert!(c.torque_use[0] > 0.9, "{:?}", c.torque_use);
+}
+
+#[test]
+fn time_optimal_equals_the_trapezoid_under_box_limits() {
+    for speed in [100.0, 10.0] {
+        let mut arm = SimArm::at_home(puma(), 0.002).unwrap();
+        arm.set_time_optimal(true);
+        let mut mv = cmd(MoveKind::Joint, joints(&Q1), false, false);
+        mv.settings.speed_override = speed;
+        let t = arm.queue(0.0, &mv).unwrap();
+        let used = arm.time_optimal_use().unwrap();
+        let trap = joint_duration(&home(), &Q1, speed);
+        eprintln!(
+            "speed {speed} %: trapezoid {trap:.9} s, TOPP {:.9} s",
+            used.duration_topp
+        );
+        assert_eq!(used.moves, 1);
+        assert!(close(used.duration_uniform, trap, 1e-12), "{used:?} {trap}");
+        assert!(
+            ((used.duration_topp - trap) / trap).abs() <= 1e-3,
+            "TOPP {} vs trapezoid {trap}",
+            used.duration_topp
+        );
+        assert!(t.end <= trap + 1e-12, "{} {trap}", t.end);
+        let c = arm.finish().unwrap().motion.unwrap().certificate().clone();
+        assert!(c.holds(soave_pdl::output::LIMIT_TOLERANCE), "{c:?}");
+    }
+}
