@@ -75,7 +75,10 @@ class Page:
         self.url = Path(path).resolve().as_uri()
         t = time.perf_counter()
         self.page.goto(self.url)
-        self.page.wait_for_function("window.soaveReport !== undefined", timeout=60_000)
+        # A function, not an expression string: Playwright polls a string predicate through
+        # eval(), which the page's Content-Security-Policy (no 'unsafe-eval') refuses whenever
+        # the first poll is too early (seen on a fresh CI machine with the meshed URDF arm).
+        self.page.wait_for_function("() => window.soaveReport !== undefined", timeout=60_000)
         self.wall = time.perf_counter() - t
         self.ready_ms = self.page.evaluate("window.soaveReport.readyAt")
 
