@@ -13,8 +13,10 @@
 
 use soave_robot::Transform;
 
-/// The trajectory of a move (`$MOVE_TYPE` or the statement's keyword).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The trajectory of a move (`$MOVE_TYPE` or the statement's keyword); in `timeline.json` the
+/// `type` of a move event: `"joint"`, `"linear"` or `"circular"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum MoveKind {
     /// A joint move: all joints start and stop together.
     Joint,

@@ -548,6 +548,7 @@ mod tests {
                     time: t.start,
                     line: 5 + t.index as u32,
                     kind: EventKind::Move {
+                        motion: crate::arm::MoveKind::Joint,
                         start: t.start,
                         end: t.end,
                         target: Some(format!("p{}", t.index)),

@@ -80,8 +80,11 @@ pub enum HandActionKind {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum EventKind {
-    /// A move: when it starts and ends [s] and the destination variable's name.
+    /// A move: its trajectory, when it starts and ends [s] and the destination variable's name.
     Move {
+        /// Joint, linear or circular (`"type"` in the JSON).
+        #[serde(rename = "type")]
+        motion: crate::arm::MoveKind,
         /// Start [s].
         start: f64,
         /// End [s] (the end of its blend when it blends into the next move).
@@ -186,6 +189,7 @@ mod tests {
             time: 1.5,
             line: 12,
             kind: EventKind::Move {
+                motion: crate::arm::MoveKind::Linear,
                 start: 1.5,
                 end: 2.25,
                 target: Some("riposo".into()),
@@ -193,7 +197,7 @@ mod tests {
         };
         assert_eq!(
             serde_json::to_string(&e).unwrap(),
-            r#"{"time":1.5,"line":12,"kind":"move","start":1.5,"end":2.25,"target":"riposo"}"#
+            r#"{"time":1.5,"line":12,"kind":"move","type":"linear","start":1.5,"end":2.25,"target":"riposo"}"#
         );
         let o = Event {
             time: 0.0,

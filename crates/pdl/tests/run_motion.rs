@@ -31,6 +31,24 @@ END t
 ";
     let (r, arm) = run(src);
     assert!(r.completed(), "{}", err_line(&r));
+    // The timeline says each move's trajectory, as the statement or $MOVE_TYPE chose it.
+    let types: Vec<MoveKind> = r
+        .timeline
+        .iter()
+        .filter_map(|e| match e.kind {
+            EventKind::Move { motion, .. } => Some(motion),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        types,
+        [
+            MoveKind::Linear,
+            MoveKind::Joint,
+            MoveKind::Linear,
+            MoveKind::Linear
+        ]
+    );
     let c: Vec<_> = arm.commands.iter().map(|(_, c)| c).collect();
     assert_eq!(c.len(), 4);
     assert_eq!(c[0].kind, MoveKind::Linear);
@@ -273,7 +291,9 @@ fn the_lecture_program_with_its_positions_and_inputs() {
         .timeline
         .iter()
         .filter_map(|e| match &e.kind {
-            EventKind::Move { start, end, target } => Some((*start, *end, target.clone().unwrap())),
+            EventKind::Move {
+                start, end, target, ..
+            } => Some((*start, *end, target.clone().unwrap())),
             _ => None,
         })
         .collect();

@@ -38,7 +38,9 @@ fn moves(r: &RunResult) -> Vec<(f64, f64, Option<String>)> {
     r.timeline
         .iter()
         .filter_map(|e| match &e.kind {
-            EventKind::Move { start, end, target } => Some((*start, *end, target.clone())),
+            EventKind::Move {
+                start, end, target, ..
+            } => Some((*start, *end, target.clone())),
             _ => None,
         })
         .collect()

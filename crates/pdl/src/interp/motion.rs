@@ -413,6 +413,7 @@ impl Interp<'_, '_> {
         self.event_at(
             q.start,
             EventKind::Move {
+                motion: cmd.kind,
                 start: q.start,
                 end: q.end,
                 target: cmd.target_name.clone(),
