@@ -127,6 +127,29 @@ def test_pezzo_runs_on_the_default_arm():
             assert 0.0 <= j[k] <= 1.0 + 1e-9
 
 
+def test_spd_topp_moves_are_reported_in_the_summary():
+    src = """PROGRAM t
+VAR a, h : JOINTPOS
+BEGIN
+  h := ARM_JNTP
+  a := h
+  a[1] := a[1] + 40
+  MOVE TO a WITH $SPD_OPT = SPD_TOPP
+  MOVE TO h
+END t
+"""
+    run = pdl.run(src)
+    assert run.complete
+    moves = [e for e in run.timeline if e["kind"] == "move"]
+    assert [e["type"] for e in moves] == ["joint", "joint"]
+    used = run.summary["time_optimal"]
+    assert used["moves"] == 1
+    # box limits only: TOPP's optimum is the trapezoid of the move back (same line, reversed)
+    back = moves[1]["end"] - moves[1]["start"]
+    assert used["duration_topp"] == pytest.approx(back, rel=1e-3)
+    assert "time_optimal" not in pdl.run(src.replace(" WITH $SPD_OPT = SPD_TOPP", "")).summary
+
+
 def test_write_text_and_a_runtime_error():
     src = (
         "PROGRAM w\nVAR n : INTEGER\n  home : JOINTPOS\nBEGIN\n"

@@ -144,6 +144,10 @@ pub enum SpdOpt {
     Jnt,
     /// SPD_ROT: the rotational speed `$ROT_SPD` sets it.
     Rot,
+    /// SPD_TOPP (soave's own value): a joint move that stops is timed by the time-optimal
+    /// parameterization of its line, as `soave run --time-optimal` times every such move; a
+    /// Cartesian move runs as with SPD_CONST.
+    Topp,
 }
 
 /// `$ORNT_TYPE`.

@@ -507,7 +507,7 @@ fn cartesian_options(s: &MoveSettings, period: f64, acc: [f64; 2]) -> CartesianO
     let lin = (s.lin_spd * k, acc[0] * ka);
     let rot = (s.rot_spd * k, acc[1] * ka);
     let ((v, a), (w, wa)) = match s.spd_opt {
-        SpdOpt::Const => (lin, rot),
+        SpdOpt::Const | SpdOpt::Topp => (lin, rot),
         SpdOpt::Lin => (lin, (fw, rot.1)),
         SpdOpt::Rot => ((fv, lin.1), rot),
         SpdOpt::Jnt => ((fv, fa), (fw, fwa)),
@@ -638,10 +638,10 @@ impl SimArm {
     }
 
     /// The joint moves that stop so far and their durations under both timings; `None` unless
-    /// [`SimArm::set_time_optimal`] is on.
+    /// [`SimArm::set_time_optimal`] is on or a move asked for it (`$SPD_OPT = SPD_TOPP`).
     #[must_use]
     pub fn time_optimal_use(&self) -> Option<TimeOptimalUse> {
-        if !self.time_optimal {
+        if !self.time_optimal && self.recs.iter().all(|r| r.uniform.is_none()) {
             return None;
         }
         let mut u = TimeOptimalUse {
@@ -1383,7 +1383,8 @@ impl Arm for SimArm {
             chain.last = index;
         } else {
             self.plan_alone(&mut rec, &qi, s)?;
-            if self.time_optimal && cmd.kind == MoveKind::Joint && matches!(rec.end, End::Fine) {
+            let topp = self.time_optimal || s.spd_opt == SpdOpt::Topp;
+            if topp && cmd.kind == MoveKind::Joint && matches!(rec.end, End::Fine) {
                 self.time_optimally(&mut rec, &qi, s)?;
             }
             self.stop_last()?;

@@ -15,7 +15,7 @@ pub enum Group {
     FlyType,
     /// `$FLY_TRAJ`: FLY_TOL FLY_PASS FLY_AUTO FLY_FROM.
     FlyTraj,
-    /// `$SPD_OPT`: SPD_CONST SPD_LIN SPD_JNT SPD_ROT.
+    /// `$SPD_OPT`: SPD_CONST SPD_LIN SPD_JNT SPD_ROT, and soave's SPD_TOPP.
     SpdOpt,
     /// `$ORNT_TYPE`: RS_WORLD RS_TRAJ EUL_WORLD WRIST_JNT.
     OrntType,
@@ -294,6 +294,8 @@ pub static PREDEFS: &[PredefInfo] = &[
     en("SPD_LIN", 42, Group::SpdOpt),
     en("SPD_JNT", 43, Group::SpdOpt),
     en("SPD_ROT", 44, Group::SpdOpt),
+    // soave's own value [I]: a joint move that stops is timed by TOPP (docs/pdl2.md).
+    en("SPD_TOPP", 45, Group::SpdOpt),
     en("RS_WORLD", 51, Group::OrntType),
     en("RS_TRAJ", 52, Group::OrntType),
     en("EUL_WORLD", 53, Group::OrntType),

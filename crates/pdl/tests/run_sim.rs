@@ -292,3 +292,53 @@ END kin
     assert_eq!(lines[2], "0");
     assert_eq!(lines[3], "{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}");
 }
+
+#[test]
+fn with_spd_opt_spd_topp_times_that_move_by_topp() {
+    // Two moves to the same joints and back; only the first asks for TOPP. On the stock PUMA
+    // only velocity and acceleration bind, where TOPP's optimum is the trapezoid itself.
+    let src = "PROGRAM t
+VAR a, h : JOINTPOS
+BEGIN
+  h := ARM_JNTP
+  a := h
+  a[1] := a[1] + 40
+  a[2] := a[2] - 20
+  MOVE TO a WITH $SPD_OPT = SPD_TOPP
+  MOVE TO h
+END t
+";
+    let (checked, _, _) =
+        soave_pdl::check_with_vars("t.pdl", src, "", &[6], &soave_pdl::Options::default());
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    let mut arm = sim();
+    let r = soave_pdl::run(
+        checked.program.as_ref().unwrap(),
+        &mut arm,
+        &RunOptions::default(),
+    );
+    assert!(r.completed(), "{}", r.error_line("t.pdl").unwrap());
+    let used = arm.time_optimal_use().expect("a move asked for TOPP");
+    assert_eq!(used.moves, 1, "{used:?}");
+    assert!(
+        ((used.duration_topp - used.duration_uniform) / used.duration_uniform).abs() <= 1e-3,
+        "{used:?}"
+    );
+    let m = moves(&r);
+    // the move back is the same line reversed under the same limits: the same duration
+    let (d0, d1) = (m[0].1 - m[0].0, m[1].1 - m[1].0);
+    assert!((d0 - used.duration_optimal).abs() <= 1e-9, "{d0} {used:?}");
+    assert!((d1 - used.duration_uniform).abs() <= 1e-9, "{d1} {used:?}");
+    // without SPD_TOPP nothing is timed by TOPP
+    let plain = src.replace(" WITH $SPD_OPT = SPD_TOPP", "");
+    let (checked, _, _) =
+        soave_pdl::check_with_vars("t.pdl", &plain, "", &[6], &soave_pdl::Options::default());
+    let mut arm = sim();
+    let r = soave_pdl::run(
+        checked.program.as_ref().unwrap(),
+        &mut arm,
+        &RunOptions::default(),
+    );
+    assert!(r.completed());
+    assert_eq!(arm.time_optimal_use(), None);
+}

@@ -189,7 +189,10 @@ fn _pdl_run<'py>(
                 soave_pdl::sim::SimArm::at_home(Arc::clone(&model), soave_traj::DEFAULT_PERIOD)
                     .map_err(|e| format!("invalid robot: {e}"))?;
             let result = soave_pdl::run(program, &mut arm, &run_options);
-            let report = Report::new(&result, &model, shown, period).map_err(|e| e.to_string())?;
+            let mut report =
+                Report::new(&result, &model, shown, period).map_err(|e| e.to_string())?;
+            // moves that asked for TOPP (WITH $SPD_OPT = SPD_TOPP), as soave run reports them
+            report.summary.time_optimal = arm.time_optimal_use();
             Ok::<_, String>((result, report))
         })
         .map_err(InvalidInputError::new_err)?;

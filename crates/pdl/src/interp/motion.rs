@@ -123,6 +123,7 @@ impl Interp<'_, '_> {
             "SPD_LIN" => SpdOpt::Lin,
             "SPD_JNT" => SpdOpt::Jnt,
             "SPD_ROT" => SpdOpt::Rot,
+            "SPD_TOPP" => SpdOpt::Topp,
             _ => SpdOpt::Const,
         };
         let ornt_type = match self.modal_enum(with, "$ORNT_TYPE", Group::OrntType) {
