@@ -42,6 +42,7 @@ pub mod dh;
 pub mod error;
 pub mod fk;
 pub mod ik;
+pub mod interval;
 pub mod jacobian;
 pub mod manipulability;
 pub mod model;
