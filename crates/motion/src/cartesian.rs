@@ -493,6 +493,22 @@ impl CartesianMove {
         st
     }
 
+    /// How fast the path fraction of [`TcpState::fraction`] grows at time `t` of the move's
+    /// (slowed) clock [1/s]: the arc-length speed over the path's length (the turning speed
+    /// over the angle for a move in place). The time-optimal timing of the move's path
+    /// ([`crate::TimeOptimal::cartesian`]) takes the joint rates per unit of fraction from it.
+    pub(crate) fn fraction_rate(&self, t: f64) -> f64 {
+        let k = self.slowdown;
+        self.motion
+            .fraction_rate((t / k).clamp(0.0, self.base_duration))
+            / k
+    }
+
+    /// The model the move runs on (its base and tool in force).
+    pub(crate) fn model(&self) -> &Arc<Model> {
+        &self.model
+    }
+
     /// The reference joint vector for the unslowed time `tau`: the nearest grid point.
     fn reference(&self, tau: f64) -> &[f64; 6] {
         if self.grid_step <= 0.0 {
@@ -1231,6 +1247,19 @@ impl Motion {
         out.sort_by(f64::total_cmp);
         out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * t.max(1.0));
         out
+    }
+
+    /// d(fraction)/d(tau) on the move's own clock (see [`CartesianMove::fraction_rate`]).
+    fn fraction_rate(&self, tau: f64) -> f64 {
+        match self {
+            Motion::Rest { .. } => 0.0,
+            Motion::Rotation { orientation, .. } => {
+                orientation.law().eval(tau).velocity / orientation.path().angle()
+            }
+            Motion::Pose(p) => p.eval(tau).velocity.norm() / p.position().path().length(),
+            Motion::PathRelative(p) => p.path.eval(tau).s.velocity / p.length,
+            Motion::Chain(c) => c.path.eval(tau).s.velocity / c.length,
+        }
     }
 
     #[inline]

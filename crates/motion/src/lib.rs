@@ -37,4 +37,4 @@ pub use motion::{BlendTiming, Certificate, Motion, MotionSamples, MoveTiming, Sl
 pub use profile::{Profile, ProfileKind};
 pub use program::{End, MoveOptions, Path, Program};
 pub use segment::{JointState, Segment, Workspace};
-pub use time_optimal::TimeOptimal;
+pub use time_optimal::{CartesianTopp, PathFit, TimeOptimal};
