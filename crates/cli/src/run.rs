@@ -51,11 +51,18 @@ pub struct RunArgs {
     /// Also write the HTML report of the run, DIR/report.html (as `soave view DIR`).
     #[arg(long)]
     pub report: bool,
-    /// Time every joint move that stops by TOPP along its straight line (velocity,
-    /// acceleration and effort limits) instead of the trapezoid slowed uniformly; summary.json
-    /// then tells the time saved (`time_optimal`).
+    /// Time every move that stops by TOPP (velocity, acceleration and effort limits; the TCP
+    /// speed of linear and circular moves at $LIN_SPD) instead of the uniform timing: joint
+    /// moves along their straight line, linear and circular moves along their path; a move
+    /// TOPP cannot time keeps the uniform timing with a warning. summary.json then tells the
+    /// time saved and the moves that fell back (`time_optimal`).
     #[arg(long)]
     pub time_optimal: bool,
+    /// With --time-optimal or SPD_TOPP: how closely [m] the joint path that TOPP times a
+    /// linear or circular move along must follow the move's TCP path (the same number in rad
+    /// for the orientation); a move whose fit cannot meet it keeps the uniform timing.
+    #[arg(long, value_name = "M", default_value_t = 1e-5)]
+    pub path_tolerance: f64,
 }
 
 /// The variable file: the one given, else `stem.lsv` or a text `stem.var` beside the program.
@@ -181,6 +188,8 @@ pub fn run(a: RunArgs) -> Result<()> {
     let mut arm = soave_pdl::sim::SimArm::at_home(Arc::clone(&model), soave_traj::DEFAULT_PERIOD)
         .map_err(|e| anyhow::anyhow!("--robot {}: {e}", a.robot))?;
     arm.set_time_optimal(a.time_optimal);
+    arm.set_path_tolerance(a.path_tolerance, a.path_tolerance)
+        .map_err(|e| anyhow::anyhow!("--path-tolerance: {}", e.message))?;
     let result = soave_pdl::run(program, &mut arm, &run_options);
     print!("{}", result.output);
 
@@ -198,6 +207,21 @@ pub fn run(a: RunArgs) -> Result<()> {
         );
     }
     report.summary.time_optimal = arm.time_optimal_use();
+    if let Some(u) = &report.summary.time_optimal {
+        for f in &u.fallback {
+            eprintln!(
+                "{shown}:{}: warning: the {} move to {} runs with the uniform timing: TOPP cannot time it: {}",
+                f.line,
+                match f.kind {
+                    soave_pdl::arm::MoveKind::Joint => "joint",
+                    soave_pdl::arm::MoveKind::Linear => "linear",
+                    soave_pdl::arm::MoveKind::Circular => "circular",
+                },
+                f.target,
+                f.reason
+            );
+        }
+    }
     let written = output::write_dir(&out, &result, &report)?;
     if let Some(p) = &a.plot {
         crate::plot::write(p, &figure(&report, &model, &shown))?;

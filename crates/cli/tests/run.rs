@@ -389,3 +389,96 @@ fn time_optimal_writes_what_topp_saved_to_the_summary() {
     assert_eq!(s["limits_held"], true);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn spd_topp_times_a_linear_move_and_a_move_topp_cannot_time_warns_and_runs_uniformly() {
+    let dir = scratch("topp_linear");
+    std::fs::write(
+        dir.join("lin.pdl"),
+        "PROGRAM lin\nBEGIN\n  MOVE LINEAR RELATIVE VEC(-100, 120, -100) IN BASE WITH $SPD_OPT = SPD_TOPP\n  MOVE LINEAR RELATIVE VEC(100, -120, 100) IN BASE\nEND lin\n",
+    )
+    .unwrap();
+    let out = run_in(&dir, &["lin.pdl", "--out", "t"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        !text(&out.stderr).contains("warning"),
+        "{}",
+        text(&out.stderr)
+    );
+    let s = json(&dir.join("t/summary.json"));
+    let t = &s["time_optimal"];
+    eprintln!("{t}");
+    assert_eq!(
+        (
+            t["moves"].as_u64(),
+            t["moves_cartesian"].as_u64(),
+            t["fallbacks"].as_u64()
+        ),
+        (Some(1), Some(1), Some(0)),
+        "{t}"
+    );
+    let f = |k: &str| t[k].as_f64().unwrap();
+    assert!(f("duration_optimal") < f("duration_uniform"), "{t}");
+    assert!(
+        f("max_path_deviation") > 0.0 && f("max_path_deviation") < 1e-5,
+        "{t}"
+    );
+    assert_eq!(s["limits_held"], true);
+    // --time-optimal with a fit tolerance no path meets: both moves fall back, with a warning
+    let out = run_in(
+        &dir,
+        &[
+            "lin.pdl",
+            "--out",
+            "f",
+            "--time-optimal",
+            "--path-tolerance",
+            "1e-16",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    eprintln!("{err}");
+    assert!(
+        err.contains("lin.pdl:3: warning: the linear move to the RELATIVE position runs with the uniform timing: TOPP cannot time it: move 0: the joint path fitted to the linear move")
+            && err.contains("lin.pdl:4: warning: the linear move"),
+        "{err}"
+    );
+    let s = json(&dir.join("f/summary.json"));
+    let t = &s["time_optimal"];
+    assert_eq!(
+        (t["moves"].as_u64(), t["fallbacks"].as_u64()),
+        (Some(0), Some(2)),
+        "{t}"
+    );
+    assert_eq!(t["fallback"][0]["line"], 3, "{t}");
+    assert_eq!(t["fallback"][1]["type"], "linear", "{t}");
+    assert!(
+        t["fallback"][0]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("max_knots"),
+        "{t}"
+    );
+    // the same times as without TOPP
+    let src = std::fs::read_to_string(dir.join("lin.pdl")).unwrap();
+    std::fs::write(
+        dir.join("lin.pdl"),
+        src.replace(" WITH $SPD_OPT = SPD_TOPP", ""),
+    )
+    .unwrap();
+    let plain = run_in(&dir, &["lin.pdl", "--out", "u"]);
+    assert_eq!(plain.status.code(), Some(0));
+    assert_eq!(
+        json(&dir.join("u/summary.json"))["end_time"],
+        json(&dir.join("f/summary.json"))["end_time"]
+    );
+    let bad = run_in(&dir, &["lin.pdl", "--out", "b", "--path-tolerance", "0"]);
+    assert_ne!(bad.status.code(), Some(0));
+    assert!(
+        text(&bad.stderr).contains("--path-tolerance: path tolerance = 0: must be finite and > 0"),
+        "{}",
+        text(&bad.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

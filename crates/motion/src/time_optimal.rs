@@ -533,7 +533,7 @@ fn fit_path(mv: &CartesianMove, topp: &CartesianTopp) -> Result<(JointPath, Path
             return Err(Error::at_move(
                 index,
                 format!(
-                    "the joint path fitted to the {kind} move through its inverse kinematics deviates from its TCP path by up to {:.3e} m and {:.3e} rad (largest near fraction {:.6}) with {} knots; meeting the tolerances {tol:e} m and {atol:e} rad would need more than max_knots = {} knots (the joints turn fast there: is a singularity near?)",
+                    "the joint path fitted to the {kind} move through its inverse kinematics deviates from its TCP path by up to {:.3e} m and {:.3e} rad (largest near fraction {:.6}) with {} knots; meeting the tolerances {tol:e} m and {atol:e} rad would need more than max_knots = {} knots (the joints turn fast where it is largest, as near a singularity, or the tolerance is below what rounding allows)",
                     fit.position_deviation,
                     fit.orientation_deviation,
                     fit.worst_fraction,

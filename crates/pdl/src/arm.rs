@@ -144,9 +144,10 @@ pub enum SpdOpt {
     Jnt,
     /// SPD_ROT: the rotational speed `$ROT_SPD` sets it.
     Rot,
-    /// SPD_TOPP (soave's own value): a joint move that stops is timed by the time-optimal
-    /// parameterization of its line, as `soave run --time-optimal` times every such move; a
-    /// Cartesian move runs as with SPD_CONST.
+    /// SPD_TOPP (soave's own value): a move that stops is timed by the time-optimal
+    /// parameterization of its path (a joint move's line, a linear or circular move's own path
+    /// with its TCP speed at most `$LIN_SPD`), as `soave run --time-optimal` times every such
+    /// move; a move TOPP cannot time keeps the SPD_CONST timing and is reported.
     Topp,
 }
 

@@ -299,8 +299,10 @@ pub struct Summary {
     /// Whether every joint stayed within its position, velocity, acceleration and torque
     /// limits (to [`LIMIT_TOLERANCE`]).
     pub limits_held: bool,
-    /// With `soave run --time-optimal`: the joint moves timed by TOPP and their durations
-    /// under both timings ([`crate::sim::TimeOptimalUse`]); absent otherwise. [`Report::new`]
+    /// With `soave run --time-optimal` or a move with `$SPD_OPT = SPD_TOPP`: the moves timed
+    /// by TOPP (joint, linear, circular), their durations under both timings and the moves TOPP
+    /// could not time, which ran with the uniform timing ([`crate::sim::TimeOptimalUse`]);
+    /// absent otherwise. [`Report::new`]
     /// leaves it empty; the caller that set the arm's option sets it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub time_optimal: Option<crate::sim::TimeOptimalUse>,

@@ -29,7 +29,7 @@ use crate::arm::{
 use soave_geom::PoseLimits;
 use soave_motion::cartesian::{CartesianMove, CartesianOptions, OrientationMode};
 use soave_motion::frames::{self, Frames, RelativeTo};
-use soave_motion::TimeOptimal;
+use soave_motion::{CartesianTopp, TimeOptimal};
 use soave_motion::{
     End, JointLimitsView, JointMove, JointState, Motion, MoveOptions, ProfileKind, Program,
     Segment, Workspace,
@@ -185,6 +185,16 @@ struct Rec {
     /// timing (synchronized trapezoid, slowed uniformly for the effort limits) and under TOPP
     /// [s]; it runs the shorter.
     uniform: Option<(f64, f64)>,
+    /// The statement's line.
+    line: u32,
+    /// The move's trajectory (joint, linear, circular).
+    kind: MoveKind,
+    /// A linear or circular move as planned (the path TOPP times).
+    cart: Option<Arc<CartesianMove>>,
+    /// For a Cartesian move TOPP timed: the largest TCP deviation of its fitted joint path [m].
+    deviation: Option<f64>,
+    /// Why TOPP could not time a move that asked for it (it then keeps the uniform timing).
+    fallback: Option<String>,
 }
 
 /// A run of moves each of which (but the last) blends into the next.
@@ -226,12 +236,14 @@ fn touched(m: &Motion, k: usize) -> bool {
 type TargetPose = (Transform, Option<Configuration>, Option<Vec<f64>>);
 
 /// A planned move: its segment, the options of a joint move that the program plans itself,
-/// the joints where it ends, and for a linear move its world target and options.
+/// the joints where it ends, for a linear move its world target and options, and for a linear
+/// or circular move the move itself.
 type Planned = (
     Arc<dyn Segment>,
     Option<MoveOptions>,
     Vec<f64>,
     Option<(Transform, CartesianOptions)>,
+    Option<Arc<CartesianMove>>,
 );
 
 /// One step of the final program.
@@ -267,16 +279,36 @@ pub struct SimArm {
     chains: Vec<Chain>,
     ws: Workspace,
     state: JointState,
-    /// Whether joint moves that stop are timed by TOPP ([`SimArm::set_time_optimal`]).
+    /// Whether moves that stop are timed by TOPP ([`SimArm::set_time_optimal`]).
     time_optimal: bool,
+    /// The largest TCP deviation [m, rad] of the joint path TOPP fits to a Cartesian move
+    /// ([`SimArm::set_path_tolerance`]).
+    path_tolerance: (f64, f64),
+}
+
+/// A move that asked for TOPP and kept the uniform timing because TOPP could not time it
+/// (`time_optimal.fallback` in summary.json).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ToppFallback {
+    /// The statement's line (1-based).
+    pub line: u32,
+    /// The move's trajectory.
+    #[serde(rename = "type")]
+    pub kind: MoveKind,
+    /// The destination as messages name it.
+    pub target: String,
+    /// Why TOPP could not time it.
+    pub reason: String,
 }
 
 /// What TOPP timing saved over a run ([`SimArm::time_optimal_use`]; `time_optimal` in
 /// summary.json).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TimeOptimalUse {
-    /// Joint moves that stop, timed both ways.
+    /// Moves that stop (joint, linear and circular), timed both ways.
     pub moves: usize,
+    /// Of those, the linear and circular ones (timed along a joint path fitted to their IK).
+    pub moves_cartesian: usize,
     /// Those that run TOPP's timing (the others keep the uniform one, where TOPP's sound
     /// bounds on friction make it no shorter).
     pub moves_optimal: usize,
@@ -288,6 +320,14 @@ pub struct TimeOptimalUse {
     pub duration_optimal: f64,
     /// `duration_uniform - duration_optimal` [s].
     pub saved: f64,
+    /// The largest TCP deviation of a Cartesian move's fitted joint path from its true path
+    /// [m] (0 without one; below [`CartesianTopp`]'s tolerance of 1e-5 m by construction).
+    pub max_path_deviation: f64,
+    /// Moves that asked for TOPP but run with the uniform timing, because TOPP could not time
+    /// them (infeasible, not certified, the fit's tolerance not met).
+    pub fallbacks: usize,
+    /// Those moves, in queueing order, with the reason.
+    pub fallback: Vec<ToppFallback>,
 }
 
 /// The home posture used when the caller gives none: for the PUMA 560 `(0, 0.8, -0.8, 0, 0.5,
@@ -563,6 +603,10 @@ impl SimArm {
             ws,
             state,
             time_optimal: false,
+            path_tolerance: {
+                let d = CartesianTopp::default();
+                (d.tolerance, d.angular_tolerance)
+            },
         })
     }
 
@@ -627,87 +671,146 @@ impl SimArm {
         Ok(())
     }
 
-    /// Times every joint move that stops (one that does not ask to fly and that no earlier
-    /// move blends into) by TOPP along its straight joint-space line instead of the
-    /// synchronized trapezoid slowed uniformly for the effort limits: under the model's
-    /// velocity limits times the speed override, its acceleration limits times the lower of the
-    /// acceleration and deceleration overrides, and its effort limits (friction included).
-    /// Blended and Cartesian moves keep their timing. Off by default.
+    /// Times every move that stops (one that does not ask to fly and that no earlier move
+    /// blends into) by TOPP instead of its uniform timing: a joint move along its straight
+    /// joint-space line, a linear or circular move along its own path (a joint path fitted to
+    /// its IK within 1e-5 m, [`TimeOptimal::cartesian`]) with the TCP speed limited to its
+    /// programmed linear speed times the speed override; under the model's velocity limits
+    /// times the speed override, its acceleration limits times the lower of the acceleration
+    /// and deceleration overrides, and its effort limits (friction included). A move TOPP
+    /// cannot time keeps the uniform timing and is reported ([`TimeOptimalUse::fallback`]).
+    /// Blended moves keep their timing. Off by default.
     pub fn set_time_optimal(&mut self, on: bool) {
         self.time_optimal = on;
+    }
+
+    /// Sets how closely the joint path that TOPP times a linear or circular move along must
+    /// follow the move's TCP path: position [m] and orientation [rad] (defaults 1e-5 and 1e-5,
+    /// [`CartesianTopp`]). A move whose fit cannot meet them keeps the uniform timing.
+    ///
+    /// # Errors
+    /// [`ArmFault`] (R3) for a value that is not finite and > 0.
+    pub fn set_path_tolerance(&mut self, position: f64, angle: f64) -> Result<(), ArmFault> {
+        for (name, v) in [
+            ("path tolerance", position),
+            ("angular path tolerance", angle),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(fault_setting(name, v, "must be finite and > 0"));
+            }
+        }
+        self.path_tolerance = (position, angle);
+        Ok(())
     }
 
     /// The joint moves that stop so far and their durations under both timings; `None` unless
     /// [`SimArm::set_time_optimal`] is on or a move asked for it (`$SPD_OPT = SPD_TOPP`).
     #[must_use]
     pub fn time_optimal_use(&self) -> Option<TimeOptimalUse> {
-        if !self.time_optimal && self.recs.iter().all(|r| r.uniform.is_none()) {
+        if !self.time_optimal
+            && self
+                .recs
+                .iter()
+                .all(|r| r.uniform.is_none() && r.fallback.is_none())
+        {
             return None;
         }
         let mut u = TimeOptimalUse {
             moves: 0,
+            moves_cartesian: 0,
             moves_optimal: 0,
             duration_uniform: 0.0,
             duration_topp: 0.0,
             duration_optimal: 0.0,
             saved: 0.0,
+            max_path_deviation: 0.0,
+            fallbacks: 0,
+            fallback: Vec::new(),
         };
         for r in &self.recs {
             if let Some((uniform, topp)) = r.uniform {
                 u.moves += 1;
+                u.moves_cartesian += usize::from(r.kind != MoveKind::Joint);
                 u.moves_optimal += usize::from(topp < uniform);
                 u.duration_uniform += uniform;
                 u.duration_topp += topp;
                 u.duration_optimal += r.seg.duration();
+                u.max_path_deviation = u.max_path_deviation.max(r.deviation.unwrap_or(0.0));
+            }
+            if let Some(reason) = &r.fallback {
+                u.fallback.push(ToppFallback {
+                    line: r.line,
+                    kind: r.kind,
+                    target: r.label.clone(),
+                    reason: reason.clone(),
+                });
             }
         }
+        u.fallbacks = u.fallback.len();
         u.saved = u.duration_uniform - u.duration_optimal;
         Some(u)
     }
 
-    /// Replaces the uniform timing of a joint move that runs alone and stops by its TOPP
-    /// timing along the same straight line, slowed as the final plan would slow it where that
-    /// plan's certificate finds a limit exceeded between TOPP's grid points.
-    fn time_optimally(&self, rec: &mut Rec, qi: &[f64], s: &MoveSettings) -> Result<(), ArmFault> {
-        if qi == rec.qf.as_slice() {
-            return Ok(());
-        }
-        let label = rec.label.clone();
-        let (mut v, mut a) = self
-            .model
-            .kinematic_limits()
-            .map_err(|e| robot_fault(&label, &e))?;
+    /// The joint limits TOPP times a move under: the model's velocity limits times the speed
+    /// override, its acceleration limits times the lower of the acceleration and deceleration
+    /// overrides, its effort limits through its dynamics (friction included).
+    fn topp_limits(&self, s: &MoveSettings) -> Result<Limits, String> {
+        let (mut v, mut a) = self.model.kinematic_limits().map_err(|e| e.to_string())?;
         let ka = s.acc_override.min(s.dec_override) / 100.0;
         v.iter_mut().for_each(|x| *x *= s.speed_override / 100.0);
         a.iter_mut().for_each(|x| *x *= ka);
-        let lift = |e: &dyn std::fmt::Display| {
-            ArmFault::new(
-                CODE_SETTING,
-                format!("the move to {label} cannot be timed by TOPP: {e}"),
-            )
-        };
-        let lines = qi
-            .iter()
-            .zip(&rec.qf)
-            .map(|(x, y)| PiecewisePolynomial::new(vec![0.0, 1.0], 2, vec![*x, y - x]))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| lift(&e))?;
-        let path = JointPath::new(&lines).map_err(|e| lift(&e))?;
-        let mut limits = Limits::symmetric(&v, &a).map_err(|e| lift(&e))?;
+        let mut limits = Limits::symmetric(&v, &a).map_err(|e| e.to_string())?;
         if self.model.effort_limits().iter().any(|e| e.is_finite()) {
-            let torque = Torque::from_model((*self.model).clone(), true).map_err(|e| lift(&e))?;
+            let torque =
+                Torque::from_model((*self.model).clone(), true).map_err(|e| e.to_string())?;
             limits = limits.with_torque(torque);
         }
-        let topp = TimeOptimal::new(&path, &limits, &ToppOptions::default())
-            .map_err(|e| motion_fault(&label, &e))?;
+        Ok(limits)
+    }
+
+    /// Replaces the uniform timing of a move that runs alone and stops by its TOPP timing
+    /// (a joint move along the same straight line, a linear or circular move along its own
+    /// path), slowed as the final plan would slow it where that plan's certificate finds a
+    /// limit exceeded between TOPP's grid points; where TOPP cannot time it, says why (the
+    /// move keeps the uniform timing).
+    fn time_optimally(&self, rec: &mut Rec, qi: &[f64], s: &MoveSettings) -> Result<(), String> {
+        if rec.seg.duration() <= 0.0 || (qi == rec.qf.as_slice() && rec.cart.is_none()) {
+            return Ok(());
+        }
+        let limits = self.topp_limits(s)?;
+        let topp = match &rec.cart {
+            None => {
+                let lines = qi
+                    .iter()
+                    .zip(&rec.qf)
+                    .map(|(x, y)| PiecewisePolynomial::new(vec![0.0, 1.0], 2, vec![*x, y - x]))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|e| e.to_string())?;
+                let path = JointPath::new(&lines).map_err(|e| e.to_string())?;
+                TimeOptimal::new(&path, &limits, &ToppOptions::default())
+            }
+            Some(mv) => {
+                let o = cartesian_options(s, self.period, self.cart_acc);
+                let topp = CartesianTopp {
+                    limits: Some(limits),
+                    tcp_speed: Some(o.limits.max_linear_velocity),
+                    tolerance: self.path_tolerance.0,
+                    angular_tolerance: self.path_tolerance.1,
+                    ..CartesianTopp::default()
+                };
+                TimeOptimal::cartesian(mv, &topp)
+            }
+        }
+        .map_err(|e| e.to_string())?;
+        let deviation = topp.fit().map(|f| f.position_deviation);
         let mut seg: Arc<dyn Segment> = Arc::new(topp);
         let mut p = Program::with_shared_model(Arc::clone(&self.model), qi)
             .and_then(|mut p| p.set_period(self.period).map(|()| p))
-            .map_err(|e| motion_fault(&label, &e))?;
+            .map_err(|e| e.to_string())?;
         let m = p
             .push(Box::new(Shared(Arc::clone(&seg))), End::Fine)
             .and_then(|_| p.plan())
-            .map_err(|e| motion_fault(&label, &e))?;
+            .map_err(|e| format!("its time-optimal timing is not certified: {e}"))?;
         if let Some(k) = m.slowed().iter().find(|x| x.index == 0).map(|x| x.factor) {
             seg = Arc::new(Scaled { seg, k });
         }
@@ -715,6 +818,7 @@ impl SimArm {
         // rest, viscous friction by a chord): where that makes it slower than the uniform
         // timing, whose torque the certificate bounds exactly, the move keeps the uniform one
         rec.uniform = Some((rec.seg.duration(), seg.duration()));
+        rec.deviation = deviation;
         if seg.duration() < rec.seg.duration() {
             (rec.seg, rec.joint, rec.linear) = (seg, None, None);
         }
@@ -982,11 +1086,12 @@ impl SimArm {
                         CartesianMove::linear(kin, index, qi, &tp, &o)
                     }
                 };
-                let mv = mv.map_err(|e| motion_fault(label, &e))?;
+                let mv = Arc::new(mv.map_err(|e| motion_fault(label, &e))?);
                 let mut st = JointState::zeros(self.model.dof());
                 mv.eval(mv.duration(), &mut self.ws, &mut st)
                     .map_err(|e| motion_fault(label, &e))?;
-                Ok((Arc::new(mv), None, st.q, linear))
+                let seg: Arc<dyn Segment> = Arc::clone(&mv) as Arc<dyn Segment>;
+                Ok((seg, None, st.q, linear, Some(mv)))
             }
         }
     }
@@ -1030,7 +1135,7 @@ impl SimArm {
             law: ProfileKind::Trapezoid,
             end: End::Fine,
         });
-        Ok((Arc::new(mv), opts, qf.to_vec(), None))
+        Ok((Arc::new(mv), opts, qf.to_vec(), None, None))
     }
 
     /// Plans a move that runs alone (it starts and ends at rest) as the final plan will, and
@@ -1056,7 +1161,7 @@ impl SimArm {
                 dec_override: s.dec_override / (k * k),
                 ..s.clone()
             };
-            let (seg, joint, _, _) = self.joint_segment(qi, &rec.qf, &scaled, &rec.label)?;
+            let (seg, joint, _, _, _) = self.joint_segment(qi, &rec.qf, &scaled, &rec.label)?;
             (rec.seg, rec.joint) = (seg, joint);
         } else {
             rec.seg = Arc::new(Scaled {
@@ -1262,7 +1367,7 @@ impl Arm for SimArm {
             uframe: s.uframe,
         };
         let qi = self.current().to_vec();
-        let (seg, joint, qf, linear) = self.plan_segment(cmd, &kin, &fr, &qi, &label)?;
+        let (seg, joint, qf, linear, cart) = self.plan_segment(cmd, &kin, &fr, &qi, &label)?;
         // the motion layer checks and certifies a move on the control period's grid
         let longest = soave_motion::cartesian::MAX_GRID_POINTS as f64 * self.period;
         if seg.duration() > longest {
@@ -1310,6 +1415,11 @@ impl Arm for SimArm {
             settle: 0.0,
             plan: None,
             uniform: None,
+            line: cmd.line,
+            kind: cmd.kind,
+            cart,
+            deviation: None,
+            fallback: None,
         };
         let queued = self.room_at(now, s.queue_depth);
         let index = self.recs.len();
@@ -1384,8 +1494,11 @@ impl Arm for SimArm {
         } else {
             self.plan_alone(&mut rec, &qi, s)?;
             let topp = self.time_optimal || s.spd_opt == SpdOpt::Topp;
-            if topp && cmd.kind == MoveKind::Joint && matches!(rec.end, End::Fine) {
-                self.time_optimally(&mut rec, &qi, s)?;
+            if topp && matches!(rec.end, End::Fine) {
+                // a move TOPP cannot time runs with the uniform timing, which worked
+                if let Err(reason) = self.time_optimally(&mut rec, &qi, s) {
+                    rec.fallback = Some(reason);
+                }
             }
             self.stop_last()?;
             let prev_finish = self.recs.last().map_or(0.0, |r| r.finish);
