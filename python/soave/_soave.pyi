@@ -437,10 +437,15 @@ class Program:
         fly: Optional[float] = None,
         fly_distance: Optional[float] = None,
         fly_cart: Optional[float] = None,
+        time_optimal: bool = False,
+        path_tolerance: float = 1e-5,
     ) -> int:
         """Linear move of the tool to a pose under the tool's limits [m/s, m/s^2, rad/s, rad/s^2];
         orientation 'axis_angle' or 'path_relative'; fly_cart [m]: Cartesian blend into a next
-        linear move (rounded corner, TCP speed kept)."""
+        linear move (rounded corner, TCP speed kept). time_optimal: the same path timed by TOPP
+        under the arm's joint velocity, acceleration and effort limits and a TCP speed of at
+        most linear_speed, its joint path fitted within path_tolerance [m, rad]; it stops at the
+        target (no fly)."""
     def circular_to(
         self,
         via: ArrayLike,
@@ -456,6 +461,8 @@ class Program:
         config: Optional[str] = None,
         fly: Optional[float] = None,
         fly_distance: Optional[float] = None,
+        time_optimal: bool = False,
+        path_tolerance: float = 1e-5,
     ) -> int:
         """Circular move of the tool through the point `via` [m] to a pose; options as linear_to."""
     @property

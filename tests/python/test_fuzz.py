@@ -954,6 +954,8 @@ CARTESIAN_OPTIONS = dict(
     config=optional(st.one_of(st.sampled_from(["S E W", "-S E -W"]), TEXT)),
     fly=optional(scalar_forms(st.one_of(st.floats(0, 100), NUMBER))),
     fly_distance=optional(scalar_forms(st.one_of(st.floats(0, 0.2), NUMBER))),
+    time_optimal=optional(st.booleans()),
+    path_tolerance=optional(scalar_forms(st.one_of(st.floats(1e-7, 1e-3), NUMBER))),
 )
 
 

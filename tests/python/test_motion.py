@@ -493,3 +493,120 @@ def test_pinocchio_reproduces_the_tcp_path_of_linear_and_circular_moves_on_a_urd
             assert np.abs(np.concatenate([v.linear, v.angular]) - s["tcp_twist"][k]).max() < 1e-9
             checked += 1
     assert checked > 500
+
+
+# The same 6R arm with masses (crates/motion/tests/time_optimal_cartesian.rs): its torques
+# bind a time-optimal move, and pinocchio's RNEA on the same URDF is the oracle (rigid bodies:
+# the URDF gives no friction or armature, so soave's model has none either).
+ARM6M = """<?xml version="1.0"?>
+<robot name="arm6m">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0 0 0.05"/><mass value="4"/><inertia ixx="0.02" iyy="0.02" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0 0 0.2"/><mass value="5"/><inertia ixx="0.08" iyy="0.08" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l3"><inertial><origin xyz="0.15 0 0.02"/><mass value="3"/><inertia ixx="0.01" iyy="0.03" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l4"><inertial><origin xyz="0.03 0 0"/><mass value="1.2"/><inertia ixx="0.002" iyy="0.002" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l5"><inertial><origin xyz="0.02 0 0"/><mass value="0.8"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l6"><inertial><origin xyz="0.03 0 0"/><mass value="0.4"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tool"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="EFFORT1" velocity="2"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.05 0.08 0"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="120" velocity="2"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0 -0.02 0.4"/><axis xyz="0 1 0"/><limit lower="-2.8" upper="2.8" effort="60" velocity="2.5"/></joint>
+  <joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/>
+    <origin xyz="0.3 0.03 0.04"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="20" velocity="3"/></joint>
+  <joint name="j5" type="revolute"><parent link="l4"/><child link="l5"/>
+    <origin xyz="0.06 0 0.02"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="20" velocity="3"/></joint>
+  <joint name="j6" type="revolute"><parent link="l5"/><child link="l6"/>
+    <origin xyz="0.05 0.01 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="10" velocity="4"/></joint>
+  <joint name="flange" type="fixed"><parent link="l6"/><child link="tool"/><origin xyz="0.08 0 0"/></joint>
+</robot>"""
+
+
+@needs(pin, reason="pinocchio is the oracle")
+@pytest.mark.parametrize("effort1", [100.0, 2.0])
+def test_time_optimal_linear_and_circular_moves_checked_by_pinocchio(effort1):
+    # time_optimal=True: the same line and arc timed by TOPP. pinocchio's FK of the 1 kHz samples
+    # keeps the TCP within 1e-5 m of the line and the circle, its RNEA within the effort limits
+    # and its TCP velocity within linear_speed; the joints within their velocity and
+    # acceleration limits; faster than the uniform moves. With the base joint's effort at
+    # 2 N·m (the moves need up to 2.6 at 100) the torque binds.
+    urdf = ARM6M.replace("EFFORT1", str(effort1))
+    robot = soave.Robot.from_urdf(urdf)
+    model = pin.buildModelFromXML(urdf)
+    data = model.createData()
+    fid = model.getFrameId("tool")
+    lim = dict(linear_speed=0.5, linear_acceleration=1.0, angular_speed=3.0, angular_acceleration=10.0)
+    q0 = np.array([0.3, 0.5, 0.9, 0.4, 0.6, 0.2])
+    start = robot.fk(q0)
+    a = start.copy()
+    a[:3, 3] += [-0.12, 0.15, -0.1]
+    via = a[:3, 3] + [0.05, 0.05, 0.02]
+    b = a.copy()
+    b[:3, 3] += [0.1, 0.0, 0.05]
+    durations = {}
+    for topp in (False, True):
+        p = soave.Program(robot, q0, period=0.001)
+        p.linear_to(a, time_optimal=topp, **lim)
+        p.circular_to(via, b, time_optimal=topp, **lim)
+        m = p.plan()
+        assert m.slowed() == [] or not topp
+        durations[topp] = [mv["end"] - mv["start"] for mv in m.moves()]
+    assert all(t < u for t, u in zip(durations[True], durations[False])), durations
+    s = m.sample(0.001)
+    t1 = m.moves()[0]["end"]
+    centre, normal, radius = _circle(a[:3, 3], via, b[:3, 3])
+    L = robot.limits
+    # the URDF gives no acceleration limits: planners take the velocity limit per second
+    # (soave_robot::DEFAULT_ACCELERATION_TIME = 1 s)
+    amax = np.where(np.isfinite(L["acceleration"]), L["acceleration"], L["velocity"] / 1.0)
+    worst = dict(line=0.0, arc=0.0, torque=0.0, tcp=0.0, v=0.0, acc=0.0)
+    for k in range(len(s["t"])):
+        q, qd, qdd = s["q"][k], s["qd"][k], s["qdd"][k]
+        pin.forwardKinematics(model, data, q, qd)
+        pin.updateFramePlacements(model, data)
+        x = data.oMf[fid].translation
+        if s["t"][k] <= t1:
+            u = (a[:3, 3] - start[:3, 3]) / np.linalg.norm(a[:3, 3] - start[:3, 3])
+            rel = x - start[:3, 3]
+            worst["line"] = max(worst["line"], np.linalg.norm(rel - u * np.dot(rel, u)))
+        else:
+            rel = x - centre
+            worst["arc"] = max(worst["arc"], np.hypot(np.dot(rel, normal), np.linalg.norm(rel - normal * np.dot(rel, normal)) - radius))
+        v = pin.getFrameVelocity(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        worst["tcp"] = max(worst["tcp"], np.linalg.norm(v.linear) / lim["linear_speed"])
+        tau = pin.rnea(model, data, q, qd, qdd)
+        worst["torque"] = max(worst["torque"], np.max(np.abs(tau) / L["effort"]))
+        worst["v"] = max(worst["v"], np.max(np.abs(qd) / L["velocity"]))
+        worst["acc"] = max(worst["acc"], np.max(np.abs(qdd) / amax))
+    print(effort1, durations, worst)
+    assert worst["line"] <= 1e-5 and worst["arc"] <= 1e-5, worst
+    for key in ("torque", "tcp", "v", "acc"):
+        assert worst[key] <= 1 + 1e-9, worst
+    if effort1 < 100:
+        assert worst["torque"] > 0.99, worst
+    else:
+        assert max(worst["acc"], worst["tcp"], worst["v"]) > 0.99, worst
+
+
+def test_time_optimal_cartesian_moves_refuse_a_fly_and_a_bad_tolerance():
+    robot = soave.Robot.builtin("puma560")
+    q0 = np.array([0.0, 0.8, -0.8, 0.0, 0.5, 0.0])
+    target = robot.fk(q0)
+    target[:3, 3] += [-0.1, 0.1, -0.1]
+    lim = dict(linear_speed=0.3, linear_acceleration=1.0, angular_speed=1.0, angular_acceleration=4.0)
+    p = soave.Program(robot, q0)
+    with pytest.raises(soave.InvalidInputError, match="invalid time_optimal = True with fly"):
+        p.linear_to(target, time_optimal=True, fly=50, **lim)
+    with pytest.raises(soave.InvalidInputError, match="invalid path_tolerance = 0"):
+        p.linear_to(target, time_optimal=True, path_tolerance=0.0, **lim)
+    with pytest.raises(soave.InfeasibleError, match=r"^move 0: the target is unreachable"):
+        far = target.copy()
+        far[:3, 3] += [3.0, 0.0, 0.0]
+        p.linear_to(far, time_optimal=True, **lim)
+    with pytest.raises(soave.InfeasibleError, match=r"^move 0: the joint path fitted to the linear move .* max_knots"):
+        p.linear_to(target, time_optimal=True, path_tolerance=1e-16, **lim)
+    assert len(p) == 0
+    assert p.linear_to(target, time_optimal=True, **lim) == 0
+    assert p.plan().moves()[0]["kind"] == "time-optimal"

@@ -27,6 +27,58 @@ fn ok<T>(r: mo::Result<T>) -> PyResult<T> {
     r.map_err(err)
 }
 
+/// Checks `path_tolerance` [m] of a time-optimal Cartesian move.
+fn path_tolerance_of(v: f64) -> PyResult<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(InvalidInputError::new_err(format!(
+            "invalid path_tolerance = {v}: must be finite and > 0 [m]"
+        )))
+    }
+}
+
+/// Adds a linear move (or, through `via` [m, user frame], a circular one) of the program's
+/// current tool to `target` (user frame) timed by TOPP ([`mo::TimeOptimal::linear`]) under the
+/// arm's velocity, acceleration and effort limits and a TCP speed limit at the programmed
+/// linear speed; the path fitted within `tolerance` [m, rad].
+fn push_time_optimal(
+    p: &mut mo::Program,
+    via: Option<&soave_robot::nalgebra::Vector3<f64>>,
+    target: &soave_robot::Transform,
+    o: &mo::cartesian::CartesianOptions,
+    end: mo::End,
+    tolerance: f64,
+) -> mo::Result<usize> {
+    if end.blends() {
+        return Err(mo::Error::invalid(
+            "time_optimal",
+            "True with fly, fly_distance or fly_cart",
+            "a time-optimal move stops at its target: leave the fly options out",
+        ));
+    }
+    let index = p.len();
+    let mut kin = p.model().clone();
+    p.frames().apply(&mut kin);
+    let kin = std::sync::Arc::new(kin);
+    let world = p.frames().to_world(target);
+    let topp = mo::CartesianTopp {
+        limits: Some(mo::time_optimal::model_limits(p.model())?),
+        tolerance,
+        angular_tolerance: tolerance,
+        ..mo::CartesianTopp::default()
+    };
+    let seg = match via {
+        None => mo::TimeOptimal::linear(&kin, index, p.current(), &world, o, &topp),
+        Some(v) => {
+            let v = p.frames().uframe * soave_robot::nalgebra::Point3::from(*v);
+            mo::TimeOptimal::circular(&kin, index, p.current(), &v.coords, &world, o, &topp)
+        }
+    }
+    .map_err(|e| e.in_move(index))?;
+    p.push(Box::new(seg), mo::End::Fine)
+}
+
 #[allow(clippy::too_many_arguments)]
 fn options(
     speed: f64,
@@ -370,7 +422,11 @@ impl PyProgram {
     /// with ('S E W'); fly (% of the deceleration) or fly_distance [m] blend into the next move
     /// in joint space; fly_cart [m]: a Cartesian blend into a next linear move (the corner
     /// rounded from this distance on, the TCP speed kept; into another move as fly_distance).
-    #[pyo3(signature = (pose, *, linear_speed, linear_acceleration, angular_speed, angular_acceleration, law = "trapezoid", max_jerk = None, orientation = "axis_angle", config = None, fly = None, fly_distance = None, fly_cart = None))]
+    /// time_optimal: the same path timed by TOPP (joint velocity, acceleration and effort
+    /// limits with friction, the TCP speed at most linear_speed; the Cartesian accelerations
+    /// and angular_speed are not imposed), its joint path fitted within path_tolerance [m, and
+    /// rad for the orientation]; it stops at the target (no fly).
+    #[pyo3(signature = (pose, *, linear_speed, linear_acceleration, angular_speed, angular_acceleration, law = "trapezoid", max_jerk = None, orientation = "axis_angle", config = None, fly = None, fly_distance = None, fly_cart = None, time_optimal = false, path_tolerance = 1e-5))]
     #[allow(clippy::too_many_arguments)]
     fn linear_to(
         &mut self,
@@ -386,6 +442,8 @@ impl PyProgram {
         fly: Option<f64>,
         fly_distance: Option<f64>,
         fly_cart: Option<f64>,
+        time_optimal: bool,
+        path_tolerance: f64,
     ) -> PyResult<usize> {
         let o = cartesian_options(
             self.inner.period(),
@@ -402,12 +460,23 @@ impl PyProgram {
         )?;
         let end = ending3(fly, fly_distance, fly_cart)?;
         let pose = pose_of(pose)?;
+        if time_optimal {
+            let tol = path_tolerance_of(path_tolerance)?;
+            return ok(push_time_optimal(
+                &mut self.inner,
+                None,
+                &pose,
+                &o,
+                end,
+                tol,
+            ));
+        }
         ok(self.inner.linear_to(&pose, &o, end))
     }
 
     /// Circular move of the tool through the point `via` [m] to a pose (both in the user frame); options as
-    /// linear_to.
-    #[pyo3(signature = (via, pose, *, linear_speed, linear_acceleration, angular_speed, angular_acceleration, law = "trapezoid", max_jerk = None, orientation = "axis_angle", config = None, fly = None, fly_distance = None))]
+    /// linear_to (time_optimal and path_tolerance too).
+    #[pyo3(signature = (via, pose, *, linear_speed, linear_acceleration, angular_speed, angular_acceleration, law = "trapezoid", max_jerk = None, orientation = "axis_angle", config = None, fly = None, fly_distance = None, time_optimal = false, path_tolerance = 1e-5))]
     #[allow(clippy::too_many_arguments)]
     fn circular_to(
         &mut self,
@@ -423,6 +492,8 @@ impl PyProgram {
         config: Option<&str>,
         fly: Option<f64>,
         fly_distance: Option<f64>,
+        time_optimal: bool,
+        path_tolerance: f64,
     ) -> PyResult<usize> {
         let o = cartesian_options(
             self.inner.period(),
@@ -441,6 +512,17 @@ impl PyProgram {
         let via = fixed(via, "via", 3, "a point [m]")?;
         let pose = pose_of(pose)?;
         let via = soave_robot::nalgebra::Vector3::new(via[0], via[1], via[2]);
+        if time_optimal {
+            let tol = path_tolerance_of(path_tolerance)?;
+            return ok(push_time_optimal(
+                &mut self.inner,
+                Some(&via),
+                &pose,
+                &o,
+                end,
+                tol,
+            ));
+        }
         ok(self.inner.circular_to(&via, &pose, &o, end))
     }
 
