@@ -180,3 +180,51 @@ END t
     plain = pdl.run(src.replace(" WITH $SPD_OPT = SPD_TOPP", ""))
     assert "time_optimal" not in plain.summary
     assert plain.summary["motion_duration"] > run.summary["motion_duration"] + 1.0
+
+
+def test_write_text_and_a_runtime_error():
+    src = (
+        "PROGRAM w\nVAR n : INTEGER\n  home : JOINTPOS\nBEGIN\n"
+        "  FOR n := 1 TO 2 DO\n    WRITE LUN_CRT ('n = ', n, NL)\n  ENDFOR\n"
+        "  MOVE TO home\nEND w\n"
+    )
+    run = pdl.run(src, "w.pdl")
+    assert run.output == "n = 1\nn = 2\n"
+    assert not run.complete and run.summary["complete"] is False
+    e = run.error
+    assert (e.code, e.line, e.col) == ("R1", 8, 11)
+    assert str(e).startswith("w.pdl:8:11: runtime error R1: 'home' is uninitialised")
+    assert e.rendered.splitlines()[2] == "8 |   MOVE TO home"
+    assert run.summary["error"]["code"] == "R1" and run.summary["moves"] == 0
+    assert [x["kind"] for x in run.timeline] == ["write", "write"]
+    # Nothing moved: an empty trajectory with the arm's columns.
+    assert run.trajectory["q"].shape == (0, 6)
+    # With the taught joints (degrees in the file) it moves there.
+    var = "home          JNTP Arm: 1 Ax: 6 Priv\n  1: 10 2: 20 3: -30 4: 0 5: 15 6: 0\n"
+    ok = pdl.run(src, "w.pdl", var=var, robot="ur5e", period=0.01)
+    assert ok.complete and ok.summary["robot"] == "ur5e"
+    assert np.allclose(ok.trajectory["q"][-1], np.radians([10, 20, -30, 0, 15, 0]), atol=1e-12)
+    assert np.allclose(np.diff(ok.trajectory["time"][:-1]), 0.01)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"source": 3}, "source"),
+        ({"source": LECTURE}, "source"),  # the lecture's program has errors: not run
+        ({"var": "riposo POS Priv\n  X:1 Y:2\n"}, "var"),
+        ({"io": "[[event]]\ntime = -1\nport = '$DIN[1]'\nvalue = true\n"}, "io"),
+        ({"io": 5}, "io"),
+        ({"period": 0}, "period"),
+        ({"period": float("nan")}, "period"),
+        ({"period": "0.002"}, "period"),
+        ({"cycles": 0}, "cycles"),
+        ({"cycles": 1.5}, "cycles"),
+        ({"robot": "kuka"}, "robot"),
+        ({"lenient": "yes"}, "lenient"),
+    ],
+)
+def test_run_refuses_bad_arguments_naming_them(kwargs, name):
+    args = {"source": EXAMPLE, "io": SCENARIO, **kwargs}
+    with pytest.raises(soave.SoaveError, match=rf"^invalid {name}\b"):
+        pdl.run(**args)
