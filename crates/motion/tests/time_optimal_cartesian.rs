@@ -606,3 +606,57 @@ fn a_singular_or_unreachable_path_names_the_move_and_the_place() {
     assert!(e.starts_with("move 1: ") && e.contains("fraction"), "{e}");
     eprintln!("{e}");
 }
+
+#[test]
+fn a_turn_in_place_and_a_path_relative_line_are_timed_too() {
+    let m = Arc::new(builtin("puma560").unwrap());
+    let q0 = [0.0, 0.8, -0.8, 0.0, 0.5, 0.0];
+    let p0 = pose_of(&m, &q0);
+    // the TCP stays, the tool turns by 0.5 rad: the path fraction is the angle's
+    let turn = shifted(&p0, [0.0; 3], [0.2, 1.0, 0.3], 0.5);
+    let seg = TimeOptimal::linear(
+        &m,
+        0,
+        &q0,
+        &turn,
+        &options(0.5, 1.0),
+        &CartesianTopp::default(),
+    )
+    .unwrap();
+    let fit = *seg.fit().unwrap();
+    let p = seg.parameterization();
+    let mut d = m.data();
+    let (mut q, mut qd, mut qdd) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+    let mut off = 0.0f64;
+    for t in dense_times(p.duration(), 3) {
+        p.eval_into(t, &mut q, &mut qd, &mut qdd);
+        let x = forward_kinematics(&m, &mut d, &q).unwrap();
+        off = off.max((x.translation.vector - p0.translation.vector).norm());
+    }
+    p.eval_into(p.duration(), &mut q, &mut qd, &mut qdd);
+    let (dp, dr) = pose_error(&forward_kinematics(&m, &mut d, &q).unwrap(), &turn);
+    eprintln!(
+        "turn in place: {:.4} s, {} knots, TCP off its point by {off:.2e} m, end {dp:.1e} m / {dr:.1e} rad",
+        p.duration(),
+        fit.knots
+    );
+    assert!(off <= TOL && dp < 1e-9 && dr < 1e-9, "{off} {dp} {dr}");
+    // a line with the tool turning by arc length about a fixed tool axis (RS_TRAJ)
+    let mut o = options(0.5, 1.0);
+    o.orientation = soave_motion::cartesian::OrientationMode::PathRelative;
+    let case = Case {
+        name: "puma560 path-relative",
+        model: Arc::clone(&m),
+        q0,
+        via: None,
+        target: shifted(&p0, [-0.12, 0.15, -0.1], [0.3, -0.2, 1.0], 0.35),
+        options: o,
+    };
+    let seg = case.topp(&CartesianTopp::default()).unwrap();
+    let found = check(&case, seg.parameterization(), 0.5);
+    eprintln!("{}: {found:?}", case.name);
+    assert!(
+        found.geometric <= TOL && found.pose <= TOL && found.angle <= TOL,
+        "{found:?}"
+    );
+}
