@@ -40,10 +40,12 @@
 
 pub mod dynamics;
 pub mod error;
+pub mod jerk;
 pub mod path;
 
 pub use dynamics::{TcpSpeed, Torque};
 pub use error::{Error, Result};
+pub use jerk::{parameterize_jerk, Jerk, JerkParameterization};
 pub use path::JointPath;
 
 use dynamics::Work;
