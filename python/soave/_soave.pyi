@@ -603,6 +603,8 @@ def _pdl_run(
     period: float,
     cycles: int,
     lenient: bool,
+    time_optimal: bool = False,
+    path_tolerance: float = 1e-5,
 ) -> tuple[dict[str, FloatArray], str, str, str, list[dict[str, Any]], Optional[dict[str, Any]]]:
     """Checks and runs a program on the simulated robot (see soave.pdl.run)."""
 

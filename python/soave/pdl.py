@@ -195,12 +195,18 @@ def run(
     period: float = 0.002,
     cycles: int = 1,
     lenient: bool = False,
+    time_optimal: bool = False,
+    path_tolerance: float = 1e-5,
 ) -> Run:
     """Checks and runs a program on the simulated arm `robot` (default: the default arm).
 
     `var` is the variable file (the taught values), `io` the I/O scenario (TOML `[[event]]`
     tables with `time`, `port`, `value`); both texts or paths. `period` [s] samples the
     trajectory; `cycles` is how many times the CYCLE part of a `BEGIN CYCLE` program runs.
+    `time_optimal` times every move that stops by TOPP, as `soave run --time-optimal` does
+    (joint moves along their line, linear and circular moves along their path, fitted within
+    `path_tolerance` [m]); a move TOPP cannot time keeps the uniform timing and is listed in
+    `summary["time_optimal"]["fallback"]`.
     """
     text, shown = _text(source, "source", "the program's text")
     if file_name is not None:
@@ -219,10 +225,12 @@ def run(
     if isinstance(cycles, bool) or not isinstance(cycles, numbers.Integral) or not 1 <= cycles <= 2**32 - 1:
         raise InvalidInputError(f"invalid cycles = {cycles!r}: must be a whole number >= 1")
     lenient = _flag(lenient, "lenient")
+    time_optimal = _flag(time_optimal, "time_optimal")
+    path_tolerance = _number(path_tolerance, "path_tolerance", "finite and > 0 [m]")
     arm = _robot(robot)
     traj, timeline, summary, output, warnings, error = _soave._pdl_run(
         text, shown, var_text, var_shown or "<var>", io_text, io_shown or "<io>",
-        arm, period, int(cycles), lenient,
+        arm, period, int(cycles), lenient, time_optimal, path_tolerance,
     )
     return Run(
         trajectory=traj,

@@ -180,6 +180,20 @@ END t
     plain = pdl.run(src.replace(" WITH $SPD_OPT = SPD_TOPP", ""))
     assert "time_optimal" not in plain.summary
     assert plain.summary["motion_duration"] > run.summary["motion_duration"] + 1.0
+    # time_optimal=True times them all the same; with a fit tolerance no path meets, each
+    # keeps the uniform timing and is listed with its line and the reason
+    every = pdl.run(src.replace(" WITH $SPD_OPT = SPD_TOPP", ""), time_optimal=True)
+    assert every.summary["time_optimal"]["moves_cartesian"] == 3
+    assert every.summary["motion_duration"] == pytest.approx(run.summary["motion_duration"], abs=1e-9)
+    fell = pdl.run(src, path_tolerance=1e-16)
+    used = fell.summary["time_optimal"]
+    assert fell.complete and (used["moves"], used["fallbacks"]) == (0, 3)
+    assert [(f["line"], f["type"]) for f in used["fallback"]] == [(5, "linear"), (10, "circular"), (11, "linear")]
+    assert all("max_knots" in f["reason"] for f in used["fallback"]), used["fallback"]
+    assert fell.summary["motion_duration"] == pytest.approx(plain.summary["motion_duration"], abs=1e-9)
+    for bad, name in [({"time_optimal": 1}, "time_optimal"), ({"path_tolerance": 0.0}, "path_tolerance")]:
+        with pytest.raises(soave.InvalidInputError, match=rf"^invalid {name}\b"):
+            pdl.run(src, **bad)
 
 
 def test_write_text_and_a_runtime_error():

@@ -111,7 +111,7 @@ type RunOut<'py> = (
 
 /// Checks and runs a program on the simulated `robot` (see the module).
 #[pyfunction]
-#[pyo3(signature = (source, file_name, var, var_name, io, io_name, robot, period, cycles, lenient))]
+#[pyo3(signature = (source, file_name, var, var_name, io, io_name, robot, period, cycles, lenient, time_optimal = false, path_tolerance = 1e-5))]
 #[allow(clippy::too_many_arguments)]
 fn _pdl_run<'py>(
     py: Python<'py>,
@@ -125,6 +125,8 @@ fn _pdl_run<'py>(
     period: f64,
     cycles: u32,
     lenient: bool,
+    time_optimal: bool,
+    path_tolerance: f64,
 ) -> PyResult<RunOut<'py>> {
     if !(period.is_finite() && period > 0.0) {
         return Err(InvalidInputError::new_err(format!(
@@ -188,10 +190,15 @@ fn _pdl_run<'py>(
             let mut arm =
                 soave_pdl::sim::SimArm::at_home(Arc::clone(&model), soave_traj::DEFAULT_PERIOD)
                     .map_err(|e| format!("invalid robot: {e}"))?;
+            // as soave run --time-optimal --path-tolerance
+            arm.set_time_optimal(time_optimal);
+            arm.set_path_tolerance(path_tolerance, path_tolerance)
+                .map_err(|e| format!("invalid path_tolerance = {path_tolerance}: {}", e.message))?;
             let result = soave_pdl::run(program, &mut arm, &run_options);
             let mut report =
                 Report::new(&result, &model, shown, period).map_err(|e| e.to_string())?;
-            // moves that asked for TOPP (WITH $SPD_OPT = SPD_TOPP), as soave run reports them
+            // moves timed by TOPP (time_optimal, WITH $SPD_OPT = SPD_TOPP) and those that fell
+            // back to the uniform timing, as soave run reports them
             report.summary.time_optimal = arm.time_optimal_use();
             Ok::<_, String>((result, report))
         })
