@@ -703,7 +703,7 @@ impl SimArm {
         Ok(())
     }
 
-    /// The joint moves that stop so far and their durations under both timings; `None` unless
+    /// The moves timed by TOPP so far (both timings), and those that fell back; `None` unless
     /// [`SimArm::set_time_optimal`] is on or a move asked for it (`$SPD_OPT = SPD_TOPP`).
     #[must_use]
     pub fn time_optimal_use(&self) -> Option<TimeOptimalUse> {
@@ -1531,6 +1531,8 @@ impl Arm for SimArm {
             end: rec.finish,
         };
         self.steps.push(Step::Move(index));
+        // the planned Cartesian move was kept for TOPP only
+        rec.cart = None;
         self.recs.push(rec);
         Ok(q)
     }

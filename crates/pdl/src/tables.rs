@@ -294,7 +294,7 @@ pub static PREDEFS: &[PredefInfo] = &[
     en("SPD_LIN", 42, Group::SpdOpt),
     en("SPD_JNT", 43, Group::SpdOpt),
     en("SPD_ROT", 44, Group::SpdOpt),
-    // soave's own value [I]: a joint move that stops is timed by TOPP (docs/pdl2.md).
+    // soave's own value [I]: a move that stops is timed by TOPP (docs/pdl2.md).
     en("SPD_TOPP", 45, Group::SpdOpt),
     en("RS_WORLD", 51, Group::OrntType),
     en("RS_TRAJ", 52, Group::OrntType),
