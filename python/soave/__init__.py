@@ -106,9 +106,9 @@ from ._soave import Motion, Program  # noqa: E402
 __all__ += ["Motion", "Program"]
 
 # Time-optimal path parameterization along a spline through waypoints.
-from ._soave import Topp, topp  # noqa: E402
+from ._soave import Topp, ToppJerk, topp  # noqa: E402
 
-__all__ += ["Topp", "topp"]
+__all__ += ["Topp", "ToppJerk", "topp"]
 
 # PDL2 programs (a submodule: soave.pdl.check, soave.pdl.run).
 from . import pdl  # noqa: E402

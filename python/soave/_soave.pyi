@@ -564,6 +564,47 @@ class Topp:
     def eval(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """q, qd, qdd at t (clamped): (len(t), dof) each, or (dof,) for a number."""
 
+class ToppJerk:
+    """A jerk-limited timing along the same spline: the TOPP result smoothed by a moving
+    average, every limit (the jerk included) certified between samples; at rest at both ends."""
+    @property
+    def duration(self) -> float: ...
+    @property
+    def topp_duration(self) -> float:
+        """The plain TOPP result's duration under the same limits (duration / topp_duration - 1
+        is what the jerk limit costs)."""
+    @property
+    def window(self) -> float:
+        """The averaging window [s]."""
+    @property
+    def tightening(self) -> dict[str, float]:
+        """Factors by which the velocity, acceleration, torque and tcp_speed limits of the
+        smoothed TOPP solve were tightened."""
+    @property
+    def speed_scale(self) -> float: ...
+    @property
+    def base(self) -> Topp:
+        """The TOPP result that was smoothed."""
+    @property
+    def breaks(self) -> FloatArray: ...
+    @property
+    def velocity_peaks(self) -> FloatArray: ...
+    @property
+    def acceleration_peaks(self) -> FloatArray: ...
+    @property
+    def jerk_peaks(self) -> FloatArray: ...
+    @property
+    def torque_range(self) -> Optional[tuple[FloatArray, FloatArray]]: ...
+    @property
+    def tcp_speed_peak(self) -> Optional[float]: ...
+    @property
+    def rounds(self) -> int: ...
+    @property
+    def boxes(self) -> int: ...
+    def eval(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, jerk at t (clamped): (len(t), dof) each, or (dof,) for a number."""
+
+@overload
 def topp(
     s: ArrayLike,
     q: ArrayLike,
@@ -581,11 +622,35 @@ def topp(
     torque_min: Optional[ArrayLike] = None,
     friction: bool = True,
     tcp_speed: Optional[float] = None,
-) -> Topp:
+    jerk: None = None,
+    jerk_min: None = None,
+) -> Topp: ...
+@overload
+def topp(
+    s: ArrayLike,
+    q: ArrayLike,
+    vmax: ArrayLike,
+    amax: ArrayLike,
+    *,
+    vmin: Optional[ArrayLike] = None,
+    amin: Optional[ArrayLike] = None,
+    bc: str = "clamped",
+    grid: Optional[int] = None,
+    start_speed: float = 0.0,
+    end_speed: float = 0.0,
+    robot: Optional[Robot] = None,
+    torque: Optional[ArrayLike | str] = None,
+    torque_min: Optional[ArrayLike] = None,
+    friction: bool = True,
+    tcp_speed: Optional[float] = None,
+    jerk: ArrayLike,
+    jerk_min: Optional[ArrayLike] = None,
+) -> ToppJerk:
     """Time-optimal parameterization of the cubic spline through q (n, dof) at s (n,) under
     per-joint velocity/acceleration limits (asymmetric via vmin/amin); grid default 1000. With
     a robot: torque limits through its inverse dynamics (torque="effort": the model's), and a
-    tool-point speed limit tcp_speed [m/s]."""
+    tool-point speed limit tcp_speed [m/s]. With jerk (jerk_min the lower side): a ToppJerk,
+    the result smoothed so that the joint jerk is limited (at rest at both ends)."""
 
 # --- PDL2 programs (private: the public API is soave.pdl) ---
 def _pdl_check(

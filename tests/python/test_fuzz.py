@@ -1146,6 +1146,12 @@ def topp_args(draw):
     for k in ("start_speed", "end_speed"):
         if draw(st.booleans()):
             d[k] = draw(F)
+    if draw(st.booleans()):
+        d["jerk"] = draw(st.one_of(P, vector(elements=POSITIVE)))
+        if draw(st.booleans()):
+            d["jerk_min"] = draw(st.one_of(P, vector(elements=POSITIVE)))
+    elif draw(st.integers(0, 9)) == 0:
+        d["jerk_min"] = draw(P)
     return d
 
 
@@ -1161,6 +1167,20 @@ def topps():
 @fuzz("Topp.eval", _self=pool("topps"), t=TIMES)
 def _(d):
     call("Topp.eval", d["_self"].eval, d["t"])
+
+
+def topp_jerks():
+    s = np.linspace(0, 1, 5)
+    q = np.column_stack([np.sin(3 * s), np.cos(2 * s)])
+    return [
+        soave.topp(s, q, [1.0, 2.0], [3.0, 4.0], grid=50, jerk=[20.0, 30.0]),
+        soave.topp(s, q, [1.0, 2.0], [3.0, 4.0], grid=50, jerk=np.inf),
+    ]
+
+
+@fuzz("ToppJerk.eval", _self=pool("topp_jerks"), t=TIMES)
+def _(d):
+    call("ToppJerk.eval", d["_self"].eval, d["t"])
 
 
 # Properties: read on the pool's objects and on every object a call returns (check_finite).
@@ -1181,11 +1201,16 @@ PROPERTIES = {
         "duration", "grid", "times", "path_speed", "velocity_peaks", "acceleration_peaks",
         "rounds", "stops", "torque_range", "tcp_speed_peak",
     ],
+    "ToppJerk": [
+        "duration", "topp_duration", "window", "tightening", "speed_scale", "base", "breaks",
+        "velocity_peaks", "acceleration_peaks", "jerk_peaks", "torque_range", "tcp_speed_peak",
+        "rounds", "boxes",
+    ],
 }
 POOL_OF = {
     "Plan": "plans", "MultiPlan": "multiplans", "Path": "paths", "Orientation": "orientations",
     "TimedPath": "timed_paths", "PoseTrajectory": "poses", "Robot": "robots",
-    "Program": "programs", "Motion": "motions", "Topp": "topps",
+    "Program": "programs", "Motion": "motions", "Topp": "topps", "ToppJerk": "topp_jerks",
 }
 
 

@@ -246,3 +246,143 @@ def test_degenerate_paths_with_torque_and_tool_speed():
         soave.topp(np.linspace(0, 1, 4), np.tile(base, (4, 1)), 2.0, 8.0, **kw)
     with pytest.raises(soave.InvalidInputError, match="invalid s: must be strictly increasing"):
         soave.topp(np.zeros(2), np.tile(base, (2, 1)), 2.0, 8.0, **kw)
+
+
+# --- the jerk limit: the TOPP result smoothed, every limit certified (soave.topp(..., jerk=)) ----
+
+ruckig = optional("ruckig")
+needs_ruckig = needs(ruckig, reason="ruckig is the jerk-limited time-optimal oracle")
+
+
+def ruckig_duration(h, v, a, j):
+    otg = ruckig.Ruckig(1)
+    inp = ruckig.InputParameter(1)
+    inp.current_position, inp.target_position = [0.0], [h]
+    inp.current_velocity, inp.target_velocity = [0.0], [0.0]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [a], [j]
+    traj = ruckig.Trajectory(1)
+    assert otg.calculate(inp, traj) in (ruckig.Result.Working, ruckig.Result.Finished)
+    return traj.duration
+
+
+def jerk_excess(r, times, v, a, j, vmin=None, amin=None, jmin=None):
+    """Largest relative excess of the velocity, acceleration and jerk limits (<= 0: within)."""
+    q, qd, qdd, qj = r.eval(times)
+    assert np.isfinite(q).all() and np.isfinite(qd).all() and np.isfinite(qdd).all() and np.isfinite(qj).all()
+    vmin = -v if vmin is None else vmin
+    amin = -a if amin is None else amin
+    jmin = -j if jmin is None else jmin
+
+    def side(x, lo, hi):
+        return np.where(x >= 0, x / hi, x / lo)
+
+    # The certified peaks are never below a resampled value.
+    for x, peak in ((qd, r.velocity_peaks), (qdd, r.acceleration_peaks), (qj, r.jerk_peaks)):
+        assert (np.abs(x) <= peak * (1 + 1e-12) + 1e-300).all()
+    return max(side(qd, vmin, v).max(), side(qdd, amin, a).max(), side(qj, jmin, j).max()) - 1.0
+
+
+@needs_ruckig
+def test_jerk_on_one_joint_is_ruckig_where_the_acceleration_is_reached_and_it_cruises():
+    # A straight joint move (natural spline through two points: a line) under v, a, j. Where
+    # the minimum-time profile reaches amax and cruises for longer than amax/jmax, soave's
+    # smoothing of the trapezoid over T = amax/jmax is that profile: never shorter than ruckig's
+    # optimum, and within 0.1 % of it (the room the window search leaves).
+    rng = np.random.default_rng(12)
+    worst, done = 0.0, 0
+    while done < 12:
+        h = rng.uniform(0.5, 3.0) * rng.choice([-1.0, 1.0])
+        v, a = rng.uniform(0.5, 2.0), rng.uniform(1.0, 10.0)
+        j = rng.uniform(5.0, 40.0) * a
+        ramp, cruise = v / a, abs(h) / v - v / a
+        if not (a / j <= ramp and a / j <= cruise):
+            continue
+        r = soave.topp([0.0, 1.0], [[0.0], [h]], v, a, bc="natural", jerk=j)
+        ref = ruckig_duration(h, v, a, j)
+        ratio = r.duration / ref
+        assert ratio >= 1.0 - 1e-9, (h, v, a, j, ratio)
+        assert ratio <= 1.001, (h, v, a, j, ratio)
+        worst = max(worst, ratio - 1.0)
+        t = np.concatenate([np.arange(0.0, r.duration, 1e-3), rng.uniform(0.0, r.duration, 2000)])
+        assert jerk_excess(r, t, np.array([v]), np.array([a]), np.array([j])) <= 1e-9
+        done += 1
+    print(f"one joint against ruckig: at most {100 * worst:.4f} % longer")
+
+
+@needs_ruckig
+def test_jerk_on_one_joint_where_the_window_outgrows_the_ramp_or_the_cruise():
+    # V = 1, A = 4 over h = 1: the TOPP trapezoid ramps for 0.25 s and cruises for 0.75 s. With
+    # J = 10 the window A/J = 0.4 s is longer than the ramp: 1.1 % longer than the optimum. With
+    # J = 4 a window between the cruise and the whole motion would average the acceleration with
+    # the deceleration, so the window is the whole motion (1.25 s): 25 % longer.
+    for j, lo, hi in ((10.0, 1.0105, 1.0115), (4.0, 1.2495, 1.2505)):
+        r = soave.topp([0.0, 1.0], [[0.0], [1.0]], 1.0, 4.0, bc="natural", jerk=j)
+        ratio = r.duration / ruckig_duration(1.0, 1.0, 4.0, j)
+        assert lo <= ratio <= hi, (j, ratio)
+        assert r.topp_duration == pytest.approx(1.25, rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_jerk_limited_splines_hold_every_limit_and_cost_little(seed):
+    s, way, v, a = problem(seed)
+    rng = np.random.default_rng(300 + seed)
+    vmin, amin = -v * rng.uniform(0.5, 1.0, len(v)), -a * rng.uniform(0.5, 1.0, len(a))
+    costs = []
+    for factor, most in ((40.0, 0.03), (10.0, 0.08)):
+        j = factor * a
+        r = soave.topp(s, way, v, a, vmin=vmin, amin=amin, bc="natural", jerk=j)
+        assert isinstance(r, soave.ToppJerk)
+        assert r.duration >= r.topp_duration * (1 - 1e-12)
+        plain = soave.topp(s, way, v, a, vmin=vmin, amin=amin, bc="natural")
+        assert r.topp_duration == pytest.approx(plain.duration, rel=1e-12)
+        cost = r.duration / r.topp_duration - 1.0
+        costs.append(cost)
+        assert cost <= most, (factor, cost)
+        t = resample(r, seed)
+        assert jerk_excess(r, t, v, a, j, vmin, amin) <= 1e-9
+        q, qd, qdd, qj = r.eval([0.0, r.duration])
+        assert np.abs(qd).max() <= 1e-9 and np.abs(qdd).max() <= 1e-9
+        assert q[1] == pytest.approx(way[-1], abs=1e-9)
+        assert set(r.tightening) == {"velocity", "acceleration", "torque", "tcp_speed"}
+        assert isinstance(r.base, soave.Topp) and r.base.duration <= r.duration
+    print(f"seed {seed}: jerk 40 a costs {100 * costs[0]:.2f} %, 10 a {100 * costs[1]:.2f} %")
+
+
+def test_jerk_with_torque_and_friction_on_the_puma560():
+    robot = soave.Robot.builtin("puma560")
+    s, way, v, a, tau = torque_problem(4, robot)
+    tau = tau + 30.0  # room for the Coulomb friction of the heavy joints
+    r = soave.topp(s, way, v, a, robot=robot, torque=tau, jerk=200.0)
+    # 11.114 s against 10.803 s for the plain TOPP result (+2.9 %).
+    assert r.duration <= 1.05 * r.topp_duration
+    t = resample(r, 5)
+    assert jerk_excess(r, t, v, a, np.full(len(v), 200.0)) <= 1e-9
+    q, qd, qdd, _ = r.eval(t)
+    e = torque_excess(robot, q, qd, qdd, tau)  # every term, friction included
+    assert -0.05 < e <= 1e-9, e
+    lo, hi = r.torque_range
+    assert (hi <= tau * (1 + 1e-9)).all() and (lo >= -tau * (1 + 1e-9)).all()
+    print(f"puma560 jerk 200: {r.duration:.4f} s against TOPP {r.topp_duration:.4f} s, torque excess {e:.2e}")
+
+
+def test_jerk_errors_name_the_parameter_the_value_and_what_is_allowed():
+    s, way, v, a = problem(0)
+    dof = way.shape[1]
+    with pytest.raises(soave.InvalidInputError, match="invalid jerk\\[1\\] = 0: a jerk limit > 0"):
+        soave.topp(s, way, v, a, jerk=[5.0, 0.0] + [5.0] * (dof - 2))
+    with pytest.raises(soave.InvalidInputError, match="invalid jerk\\[0\\] = NaN"):
+        soave.topp(s, way, v, a, jerk=np.nan)
+    with pytest.raises(soave.InvalidInputError, match="invalid jerk: has 2 values; expected 1 or"):
+        soave.topp(s, way, v, a, jerk=[1.0, 2.0])
+    with pytest.raises(soave.InvalidInputError, match="invalid jerk_min\\[0\\] = 3: a jerk limit < 0"):
+        soave.topp(s, way, v, a, jerk=5.0, jerk_min=3.0)
+    with pytest.raises(soave.InvalidInputError, match="jerk_min: given without jerk"):
+        soave.topp(s, way, v, a, jerk_min=-3.0)
+    with pytest.raises(soave.InvalidInputError, match="invalid start_speed = 0.5: 0 with a jerk limit"):
+        soave.topp(s, way, v, a, jerk=5.0, start_speed=0.5)
+    with pytest.raises(soave.SoaveError, match="unbounded"):
+        soave.topp(s, np.zeros_like(way), v, a, jerk=5.0)
+    # An infinite jerk limit is none: the plain TOPP result, certified again.
+    r = soave.topp(s, way, v, a, jerk=np.inf)
+    assert r.window == 0.0
+    assert r.duration == pytest.approx(soave.topp(s, way, v, a).duration, rel=2e-4)

@@ -6,7 +6,8 @@ use crate::robot::PyRobot;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use soave_topp::{
-    parameterize, Error, JointPath, Limits, Options, Parameterization, TcpSpeed, Torque,
+    parameterize, parameterize_jerk, Error, Jerk, JerkParameterization, JointPath, Limits, Options,
+    Parameterization, TcpSpeed, Torque,
 };
 use soave_traj::interp::{cubic_spline_multi, SplineEnds};
 
@@ -142,6 +143,178 @@ impl PyTopp {
     }
 }
 
+/// Joint positions, velocities, accelerations (and jerks) at the times `t` as arrays of shape
+/// (len(t), dof), or (dof,) for a number: `each(t, outputs)` fills one row per time.
+fn sampled<'py, const K: usize>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    n: usize,
+    mut each: impl FnMut(f64, [&mut [f64]; K]),
+) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    let (ts, scalar) = arrays::times(t, "t")?;
+    let k = ts.len();
+    let mut out: Vec<Vec<f64>> = (0..K).map(|_| vec![0.0; k * n]).collect();
+    for (i, &ti) in ts.iter().enumerate() {
+        let r = i * n..(i + 1) * n;
+        let mut it = out.iter_mut();
+        let rows: [&mut [f64]; K] =
+            std::array::from_fn(|_| &mut it.next().expect("K outputs")[r.clone()]);
+        each(ti, rows);
+    }
+    out.into_iter()
+        .map(|v| {
+            let a = PyArray1::from_vec(py, v);
+            Ok(if scalar {
+                a.into_any()
+            } else {
+                a.reshape([k, n])?.into_any()
+            })
+        })
+        .collect()
+}
+
+/// The result of `soave.topp(..., jerk=...)`: the TOPP result smoothed by a moving average so
+/// that the joint jerk is limited, every limit (the jerk included) certified between samples.
+#[pyclass(name = "ToppJerk", module = "soave", frozen)]
+pub struct PyToppJerk {
+    inner: JerkParameterization,
+}
+
+#[pymethods]
+impl PyToppJerk {
+    /// Duration of the motion [s].
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+
+    /// Duration of the plain TOPP result under the same limits, without the jerk limit [s].
+    #[getter]
+    fn topp_duration(&self) -> f64 {
+        self.inner.topp_duration()
+    }
+
+    /// The averaging window T [s] (0 without a finite jerk limit).
+    #[getter]
+    fn window(&self) -> f64 {
+        self.inner.window()
+    }
+
+    /// Factors (≤ 1) by which the limits of the TOPP solve that was smoothed were tightened:
+    /// {"velocity", "acceleration", "torque", "tcp_speed"}.
+    #[getter]
+    fn tightening(&self) -> std::collections::BTreeMap<&'static str, f64> {
+        let t = self.inner.tightening();
+        ["velocity", "acceleration", "torque", "tcp_speed"]
+            .into_iter()
+            .zip(t)
+            .collect()
+    }
+
+    /// The factor (≤ 1) on the velocity limits (its square on the accelerations) where the
+    /// path's geometry needed a slower motion for its jerk.
+    #[getter]
+    fn speed_scale(&self) -> f64 {
+        self.inner.speed_scale()
+    }
+
+    /// The TOPP result that was smoothed.
+    #[getter]
+    fn base(&self) -> PyTopp {
+        PyTopp {
+            inner: self.inner.base().clone(),
+        }
+    }
+
+    /// The breaks of the cubic pieces of s(t) [s].
+    #[getter]
+    fn breaks<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.breaks())
+    }
+
+    /// The certified largest |q̇_j| per joint.
+    #[getter]
+    fn velocity_peaks<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.velocity_peaks())
+    }
+
+    /// The certified largest |q̈_j| per joint.
+    #[getter]
+    fn acceleration_peaks<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.acceleration_peaks())
+    }
+
+    /// The certified largest |q⃛_j| per joint.
+    #[getter]
+    fn jerk_peaks<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.jerk_peaks())
+    }
+
+    /// The certified lowest and highest torque per joint [N·m], or None without torque limits.
+    #[getter]
+    #[allow(clippy::type_complexity)]
+    fn torque_range<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> Option<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        self.inner
+            .torque_range()
+            .map(|(lo, hi)| (PyArray1::from_slice(py, lo), PyArray1::from_slice(py, hi)))
+    }
+
+    /// The certified highest tool-point speed [m/s], or None without a tool-speed limit.
+    #[getter]
+    fn tcp_speed_peak(&self) -> Option<f64> {
+        self.inner.tcp_speed_peak()
+    }
+
+    /// Rounds of solve, smooth and certify it took (1: the first held).
+    #[getter]
+    fn rounds(&self) -> usize {
+        self.inner.rounds()
+    }
+
+    /// Time boxes the last certificate decided.
+    #[getter]
+    fn boxes(&self) -> usize {
+        self.inner.boxes()
+    }
+
+    /// Joint positions, velocities, accelerations and jerks at the times `t` (a number or a
+    /// 1-D array, clamped to [0, duration]): four arrays of shape (len(t), dof), or (dof,) for
+    /// a number.
+    #[allow(clippy::type_complexity)]
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<(
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+        Bound<'py, PyAny>,
+    )> {
+        let n = self.inner.path().dof();
+        let mut v = sampled::<4>(py, t, n, |ti, [a, b, c, d]| {
+            self.inner.eval_into(ti, a, b, c, d);
+        })?
+        .into_iter();
+        let mut next = || v.next().expect("four arrays");
+        Ok((next(), next(), next(), next()))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ToppJerk(duration={:.6}, topp_duration={:.6}, window={:.6}, dof={}, rounds={})",
+            self.inner.duration(),
+            self.inner.topp_duration(),
+            self.inner.window(),
+            self.inner.path().dof(),
+            self.inner.rounds()
+        )
+    }
+}
+
 /// The time-optimal parameterization of the cubic spline through the waypoints `q` (shape
 /// (n, dof)) at the path parameters `s` (n increasing values), with zero path derivative at
 /// both ends (`bc = "clamped"`) or zero second derivative (`"natural"`). Per-joint limits
@@ -150,9 +323,11 @@ impl PyTopp {
 /// With a `robot`: `torque` (scalar, one per joint, or "effort" for the model's limits) bounds
 /// the joint torques of its inverse dynamics, `torque_min` the lower side (default -torque),
 /// with the model's friction unless `friction=False`; `tcp_speed` [m/s] bounds the speed of
-/// its tool point.
+/// its tool point. With `jerk` (scalar or one per joint, > 0, inf for none; `jerk_min` the
+/// lower side, default -jerk) the result is a `ToppJerk`: the TOPP result smoothed so that the
+/// joint jerk is limited, every other limit still certified (it starts and ends at rest).
 #[pyfunction]
-#[pyo3(signature = (s, q, vmax, amax, *, vmin = None, amin = None, bc = "clamped", grid = None, start_speed = 0.0, end_speed = 0.0, robot = None, torque = None, torque_min = None, friction = true, tcp_speed = None))]
+#[pyo3(signature = (s, q, vmax, amax, *, vmin = None, amin = None, bc = "clamped", grid = None, start_speed = 0.0, end_speed = 0.0, robot = None, torque = None, torque_min = None, friction = true, tcp_speed = None, jerk = None, jerk_min = None))]
 #[allow(clippy::too_many_arguments)]
 fn topp(
     py: Python<'_>,
@@ -171,7 +346,9 @@ fn topp(
     torque_min: Option<&Bound<'_, PyAny>>,
     friction: bool,
     tcp_speed: Option<f64>,
-) -> PyResult<PyTopp> {
+    jerk: Option<&Bound<'_, PyAny>>,
+    jerk_min: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Py<PyAny>> {
     let ss = arrays::vector(s, "s")?;
     arrays::finite("s", &ss, "a path parameter")?;
     if let Some(k) = (1..ss.len()).find(|&k| ss[k] <= ss[k - 1]) {
@@ -283,6 +460,29 @@ fn topp(
             limits = limits.with_tcp_speed(TcpSpeed::new(model, v).map_err(topp_err)?);
         }
     }
+    let jerk = match jerk {
+        Some(o) => {
+            let hi = per(o, "jerk")?;
+            let lo = match jerk_min {
+                Some(o) => per(o, "jerk_min")?,
+                None => hi.iter().map(|x| -x).collect(),
+            };
+            let j = Jerk::asymmetric(&lo, &hi).map_err(|e| {
+                InvalidInputError::new_err(
+                    e.to_string()
+                        .replace("jerk_upper", "jerk")
+                        .replace("jerk_lower", "jerk_min"),
+                )
+            })?;
+            Some(j)
+        }
+        None if jerk_min.is_some() => {
+            return Err(InvalidInputError::new_err(
+                "invalid jerk_min: given without jerk; give both (or jerk alone)",
+            ))
+        }
+        None => None,
+    };
     let columns: Vec<Vec<f64>> = (0..dof)
         .map(|j| (0..rows).map(|i| qv[i * dof + j]).collect())
         .collect();
@@ -291,18 +491,34 @@ fn topp(
         start_speed,
         end_speed,
     };
-    py.detach(|| {
+    let solved = py.detach(|| {
         let refs: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
         let plans = cubic_spline_multi(&ss, &refs, &[ends]).py()?;
         let path = JointPath::new(&plans).map_err(topp_err)?;
-        parameterize(&path, &limits, &opts).map_err(topp_err)
+        match &jerk {
+            Some(j) => parameterize_jerk(&path, &limits, j, &opts)
+                .map(|j| Solved::Jerk(Box::new(j)))
+                .map_err(topp_err),
+            None => parameterize(&path, &limits, &opts)
+                .map(|p| Solved::Plain(Box::new(p)))
+                .map_err(topp_err),
+        }
+    })?;
+    Ok(match solved {
+        Solved::Plain(inner) => Py::new(py, PyTopp { inner: *inner })?.into_any(),
+        Solved::Jerk(inner) => Py::new(py, PyToppJerk { inner: *inner })?.into_any(),
     })
-    .map(|inner| PyTopp { inner })
+}
+
+enum Solved {
+    Plain(Box<Parameterization>),
+    Jerk(Box<JerkParameterization>),
 }
 
 /// Registers `topp` and its result class.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyTopp>()?;
+    m.add_class::<PyToppJerk>()?;
     m.add_function(wrap_pyfunction!(topp, m)?)?;
     Ok(())
 }
