@@ -162,7 +162,9 @@ fn seeded_splines_hold_every_limit_and_the_cost_is_measured() {
         let vl: Vec<f64> = v.iter().map(|x| -x * rng.random_range(0.5..1.0)).collect();
         let al: Vec<f64> = a.iter().map(|x| -x * rng.random_range(0.5..1.0)).collect();
         let lim = Limits::asymmetric(&vl, &v, &al, &a).unwrap();
-        for jf in [200.0, 50.0, 10.0] {
+        // The cost in time against plain TOPP at most (the default sweep of 100 problems
+        // measured at most 0.90 %, 4.5 % and 59 %; medians 0.19 %, 1.7 % and 18 %).
+        for (jf, most) in [(200.0, 0.02), (50.0, 0.08), (10.0, 1.0)] {
             let jl: Vec<f64> = a.iter().map(|x| x * jf / 5.0).collect();
             let jerk = Jerk::symmetric(&jl).unwrap();
             let t0 = std::time::Instant::now();
@@ -184,6 +186,8 @@ fn seeded_splines_hold_every_limit_and_the_cost_is_measured() {
                 1e3 * dt
             );
             assert!(p.duration() >= p.topp_duration() * (1.0 - 1e-12));
+            let cost = p.duration() / p.topp_duration() - 1.0;
+            assert!(cost <= most, "case {case} jerk x{jf}: costs {cost}");
             let ts = times(&p, &mut rng);
             let (worst, _) = kinematic_excess(&p, &lim, &jerk, &ts);
             assert!(worst <= 1e-9, "case {case}: excess {worst:e}");
