@@ -19,6 +19,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod cartesian;
+pub mod chain;
 pub mod error;
 pub mod frames;
 pub mod joint;
@@ -30,6 +31,7 @@ pub mod time_optimal;
 pub mod torque;
 mod window;
 
+pub use chain::{ChainCorner, ChainMove, ChainReport, CornerShape, ToppChain};
 pub use error::{Error, Result};
 pub use frames::{Frames, RelativeTo};
 pub use joint::{Dwell, JointLimitsView, JointMove};

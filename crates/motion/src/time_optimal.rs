@@ -17,6 +17,7 @@
 //! ```
 
 use crate::cartesian::{CartesianMove, CartesianOptions};
+use crate::chain::ChainReport;
 use crate::error::{Error, Result};
 use crate::segment::{check_state, JointState, Segment, Workspace};
 use soave_robot::nalgebra::Vector3;
@@ -50,6 +51,7 @@ pub struct TimeOptimal {
     plan: Parameterization,
     ramps: (f64, f64),
     fit: Option<PathFit>,
+    chain: Option<Arc<ChainReport>>,
 }
 
 /// How a linear or circular move is made time-optimal ([`TimeOptimal::cartesian`],
@@ -110,11 +112,11 @@ pub struct PathFit {
 /// One knot of a Cartesian fit: the move's time, the path fraction, the IK joints and the
 /// joint rates per unit of path fraction.
 #[derive(Debug, Clone, Copy)]
-struct Knot {
+pub(crate) struct Knot {
     t: f64,
-    sigma: f64,
-    q: [f64; 6],
-    m: [f64; 6],
+    pub(crate) sigma: f64,
+    pub(crate) q: [f64; 6],
+    pub(crate) m: [f64; 6],
 }
 
 /// A model's own limits: its velocity and acceleration limits ([`Model::kinematic_limits`])
@@ -132,7 +134,7 @@ pub fn model_limits(model: &Model) -> Result<Limits> {
     Ok(l)
 }
 
-fn topp_error(e: soave_topp::Error) -> Error {
+pub(crate) fn topp_error(e: soave_topp::Error) -> Error {
     match e {
         soave_topp::Error::InvalidParameter {
             name,
@@ -311,7 +313,8 @@ impl TimeOptimal {
             ));
         }
         let model = Arc::clone(mv.model());
-        let (path, fit) = fit_path(mv, topp)?;
+        let (knots, fit) = fit_path(mv, topp)?;
+        let path = hermite_path(&knots)?;
         let mut limits = match &topp.limits {
             Some(l) => l.clone(),
             None => model_limits(&model)?,
@@ -330,7 +333,7 @@ impl TimeOptimal {
         Ok(seg)
     }
 
-    fn from_plan(plan: Parameterization) -> Self {
+    pub(crate) fn from_plan(plan: Parameterization) -> Self {
         // The ramps a blend may overlap: up to where the path first stops accelerating, and
         // from where it last starts braking.
         let (t, u) = (plan.times(), plan.path_acceleration());
@@ -342,7 +345,21 @@ impl TimeOptimal {
             plan,
             ramps,
             fit: None,
+            chain: None,
         }
+    }
+
+    /// This timing with the report of the blended chain it times ([`crate::ToppChain`]).
+    pub(crate) fn with_chain(mut self, report: ChainReport) -> Self {
+        self.chain = Some(Arc::new(report));
+        self
+    }
+
+    /// For a blended chain of moves timed as one path ([`crate::ToppChain::build`]): where
+    /// each move lies on the segment's clock, and how each corner was rounded.
+    #[must_use]
+    pub fn chain(&self) -> Option<&ChainReport> {
+        self.chain.as_deref()
     }
 
     /// For a Cartesian move ([`TimeOptimal::cartesian`]): how closely the fitted joint path
@@ -454,7 +471,7 @@ fn hermite_path(knots: &[Knot]) -> Result<JointPath> {
 /// Fits the joint path of a Cartesian move: knots at the move's IK, refined until the TCP of
 /// the fitted path stays within the tolerances of the move's own (see
 /// [`TimeOptimal::cartesian`]).
-fn fit_path(mv: &CartesianMove, topp: &CartesianTopp) -> Result<(JointPath, PathFit)> {
+pub(crate) fn fit_path(mv: &CartesianMove, topp: &CartesianTopp) -> Result<(Vec<Knot>, PathFit)> {
     let model = mv.model();
     let (index, kind) = (mv.index(), mv.kind());
     let d = mv.duration();
@@ -527,7 +544,7 @@ fn fit_path(mv: &CartesianMove, topp: &CartesianTopp) -> Result<(JointPath, Path
         }
         let more = split.iter().filter(|s| **s).count();
         if more == 0 {
-            return Ok((path, fit));
+            return Ok((knots, fit));
         }
         if knots.len() + more > topp.max_knots {
             return Err(Error::at_move(
