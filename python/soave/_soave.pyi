@@ -579,7 +579,11 @@ class ToppJerk:
     @property
     def tightening(self) -> dict[str, float]:
         """Factors by which the velocity, acceleration, torque and tcp_speed limits of the
-        smoothed TOPP solve were tightened."""
+        smoothed TOPP solve were tightened everywhere (1 unless the local tightening did not
+        settle)."""
+    @property
+    def local_tightening(self) -> list[tuple[float, float, float]]:
+        """Where every limit of the smoothed TOPP solve was tightened: (s_from, s_to, factor)."""
     @property
     def speed_scale(self) -> float: ...
     @property

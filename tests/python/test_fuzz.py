@@ -1202,7 +1202,8 @@ PROPERTIES = {
         "rounds", "stops", "torque_range", "tcp_speed_peak",
     ],
     "ToppJerk": [
-        "duration", "topp_duration", "window", "tightening", "speed_scale", "base", "breaks",
+        "duration", "topp_duration", "window", "tightening", "local_tightening", "speed_scale",
+        "base", "breaks",
         "velocity_peaks", "acceleration_peaks", "jerk_peaks", "torque_range", "tcp_speed_peak",
         "rounds", "boxes",
     ],

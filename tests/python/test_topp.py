@@ -328,7 +328,7 @@ def test_jerk_limited_splines_hold_every_limit_and_cost_little(seed):
     rng = np.random.default_rng(300 + seed)
     vmin, amin = -v * rng.uniform(0.5, 1.0, len(v)), -a * rng.uniform(0.5, 1.0, len(a))
     costs = []
-    for factor, most in ((40.0, 0.03), (10.0, 0.08)):
+    for factor, most in ((40.0, 0.01), (10.0, 0.03)):
         j = factor * a
         r = soave.topp(s, way, v, a, vmin=vmin, amin=amin, bc="natural", jerk=j)
         assert isinstance(r, soave.ToppJerk)
@@ -344,6 +344,8 @@ def test_jerk_limited_splines_hold_every_limit_and_cost_little(seed):
         assert np.abs(qd).max() <= 1e-9 and np.abs(qdd).max() <= 1e-9
         assert q[1] == pytest.approx(way[-1], abs=1e-9)
         assert set(r.tightening) == {"velocity", "acceleration", "torque", "tcp_speed"}
+        for a0, b0, f in r.local_tightening:
+            assert s[0] <= a0 <= b0 <= s[-1] and 0.0 < f < 1.0
         assert isinstance(r.base, soave.Topp) and r.base.duration <= r.duration
     print(f"seed {seed}: jerk 40 a costs {100 * costs[0]:.2f} %, 10 a {100 * costs[1]:.2f} %")
 
@@ -353,8 +355,8 @@ def test_jerk_with_torque_and_friction_on_the_puma560():
     s, way, v, a, tau = torque_problem(4, robot)
     tau = tau + 30.0  # room for the Coulomb friction of the heavy joints
     r = soave.topp(s, way, v, a, robot=robot, torque=tau, jerk=200.0)
-    # 11.114 s against 10.803 s for the plain TOPP result (+2.9 %).
-    assert r.duration <= 1.05 * r.topp_duration
+    # 10.947 s against 10.803 s for the plain TOPP result (+1.3 %).
+    assert r.duration <= 1.03 * r.topp_duration
     t = resample(r, 5)
     assert jerk_excess(r, t, v, a, np.full(len(v), 200.0)) <= 1e-9
     q, qd, qdd, _ = r.eval(t)

@@ -200,8 +200,9 @@ impl PyToppJerk {
         self.inner.window()
     }
 
-    /// Factors (≤ 1) by which the limits of the TOPP solve that was smoothed were tightened:
-    /// {"velocity", "acceleration", "torque", "tcp_speed"}.
+    /// Factors (≤ 1) by which the limits of the TOPP solve that was smoothed were tightened
+    /// everywhere: {"velocity", "acceleration", "torque", "tcp_speed"} (1 unless the local
+    /// tightening did not settle).
     #[getter]
     fn tightening(&self) -> std::collections::BTreeMap<&'static str, f64> {
         let t = self.inner.tightening();
@@ -209,6 +210,13 @@ impl PyToppJerk {
             .into_iter()
             .zip(t)
             .collect()
+    }
+
+    /// Where every limit of the TOPP solve that was smoothed was tightened: a list of
+    /// (s_from, s_to, factor).
+    #[getter]
+    fn local_tightening(&self) -> Vec<(f64, f64, f64)> {
+        self.inner.local_tightening().to_vec()
     }
 
     /// The factor (≤ 1) on the velocity limits (its square on the accelerations) where the

@@ -42,10 +42,13 @@
 //! # Where a limit fails
 //! Smoothing moves the path velocity off the TOPP boundary, so the other limits can be exceeded
 //! where the TOPP result meets them. The first round smooths the plain TOPP result; each failing
-//! round tightens each kind of limit that failed in the TOPP solve by its excess (where the
-//! jerk fails between samples, it widens the window and slows the motion by its excess) and
-//! solves again, up to [`MAX_ROUNDS`]; where the path's own geometry (`q''' ṡ³`) needs more than the jerk limit at the TOPP speed, the
-//! velocity and acceleration limits of the solve are scaled down as a time scaling would. A
+//! round tightens every limit of the TOPP solve on the stretch of path that the failing state
+//! averages (through [`Limits::with_local_scale`]) by the excess found there, after
+//! `LOCAL_ROUNDS` rounds each kind of limit that still fails everywhere; where the jerk fails
+//! between samples, it widens the window and slows the motion by its excess; then it solves
+//! again, up to [`MAX_ROUNDS`]. Where the path's own geometry (`q''' ṡ³`) needs more than the
+//! jerk limit at the TOPP speed, the velocity and acceleration limits of the solve are scaled
+//! down as a time scaling would. A
 //! result is returned only when every box holds; otherwise the error names the limit, the joint,
 //! the time and the place on the path.
 
@@ -63,6 +66,8 @@ use soave_robot::{rnea_with, Friction, JointKind, Model};
 
 /// How many rounds (solve, smooth, certify) at most.
 pub const MAX_ROUNDS: usize = 16;
+/// Rounds that tighten the limits where they fail; later rounds tighten them everywhere.
+const LOCAL_ROUNDS: usize = 8;
 /// Relative tolerance of the certificate: an enclosure within `limit · (1 + CERT_TOL)` holds.
 /// (Where a value touches its limit, as the plain TOPP result does at its grid points, the
 /// boxes must be bisected until their enclosures are within it of the limit.)
@@ -243,6 +248,7 @@ pub struct JerkParameterization {
     window: f64,
     scale: [f64; 4],
     speed: f64,
+    local: Vec<(f64, f64, f64)>,
     rounds: usize,
     boxes: usize,
     /// Breaks of the pieces (times).
@@ -277,11 +283,18 @@ impl JerkParameterization {
     }
 
     /// The factors (≤ 1) by which the velocity, acceleration, torque and tool-speed limits of
-    /// the TOPP solve that was smoothed were tightened to leave room for the smoothing (all 1:
-    /// the plain result was smoothed).
+    /// the TOPP solve that was smoothed were tightened everywhere (all 1 unless the local
+    /// tightening, [`JerkParameterization::local_tightening`], did not settle).
     #[must_use]
     pub fn tightening(&self) -> [f64; 4] {
         self.scale
+    }
+
+    /// Where every limit of the TOPP solve that was smoothed was tightened, and by how much:
+    /// `(s_from, s_to, factor)` (empty: nowhere).
+    #[must_use]
+    pub fn local_tightening(&self) -> &[(f64, f64, f64)] {
+        &self.local
     }
 
     /// The factor (≤ 1) on the velocity limits (its square on the acceleration limits) of the
@@ -468,6 +481,19 @@ impl BaseTiming {
             Ok(i) => i + 1,
             Err(i) => i,
         }
+    }
+
+    /// `s - s_0` at `t` (held at the ends outside the motion).
+    fn s_at(&self, t: f64) -> f64 {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        if t >= self.end() {
+            return self.s[self.s.len() - 1];
+        }
+        let i = self.interval(t);
+        let h = t - self.t[i];
+        self.s[i] + h * (self.v[i] + 0.5 * self.u[i] * h)
     }
 
     /// `s̈` at `t` (0 outside the motion).
@@ -713,6 +739,28 @@ fn widen(x: Iv) -> Iv {
     }
 }
 
+/// The local factors per grid interval as places `(s_from, s_to, factor)`, runs of one factor
+/// merged. A place covers the inside of its intervals (a little inside their ends), so that it
+/// reaches no neighbour.
+fn local_places(grid: &[f64], local: &[f64]) -> Vec<(f64, f64, f64)> {
+    let mut out: Vec<(f64, f64, f64)> = Vec::new();
+    let mut i = 0;
+    while i < local.len() {
+        if local[i] >= 1.0 {
+            i += 1;
+            continue;
+        }
+        let mut k = i;
+        while k + 1 < local.len() && local[k + 1] == local[i] {
+            k += 1;
+        }
+        let inset = 1e-9 * (grid[k + 1] - grid[i]);
+        out.push((grid[i] + inset, grid[k + 1] - inset, local[i]));
+        i = k + 1;
+    }
+    out
+}
+
 /// The limits scaled for a TOPP solve: each kind by its `scale` (velocity, acceleration,
 /// torque, tool speed), the velocities and the tool speed also by `speed`, the accelerations
 /// by `speed²`.
@@ -734,6 +782,7 @@ fn scaled(lim: &Limits, scale: &[f64; 4], speed: f64) -> Limits {
             model: t.model.clone(),
             speed: t.speed * scale[3] * speed,
         }),
+        local: lim.local_scale().to_vec(),
     }
 }
 
@@ -892,6 +941,8 @@ struct Certified {
     worst: Option<Excess>,
     /// The worst excess per kind of limit (velocity, acceleration, jerk, torque, tool speed).
     ratio: [f64; 5],
+    /// Every excess but the jerk's: when, and by how much.
+    places: Vec<(f64, f64)>,
     boxes: usize,
     velocity: Vec<f64>,
     acceleration: Vec<f64>,
@@ -987,6 +1038,7 @@ fn certify(
     let mut out = Certified {
         worst: None,
         ratio: [0.0; 5],
+        places: Vec::new(),
         boxes: 0,
         velocity: vec![0.0; n],
         acceleration: vec![0.0; n],
@@ -1002,6 +1054,9 @@ fn certify(
     let note = |out: &mut Certified, kind: Limit, j: usize, up: bool, r: f64, t: f64, s: f64| {
         let slot = kind as usize;
         out.ratio[slot] = out.ratio[slot].max(r);
+        if kind != Limit::Jerk && out.places.len() < 100_000 {
+            out.places.push((t, r));
+        }
         if out.worst.is_none_or(|x| r > x.ratio) {
             out.worst = Some(Excess {
                 limit: kind,
@@ -1294,9 +1349,13 @@ pub fn parameterize_jerk(
     // The tightening of each kind of limit (velocity, acceleration, torque, tool speed).
     let (mut scale, mut speed, mut floor) = ([1.0f64; 4], 1.0f64, 0.0f64);
     let mut plain = None;
+    let mut grid: Option<Vec<f64>> = None;
     let mut last: Option<Excess> = None;
     // The last tightening whose TOPP solve succeeded, and how often a failed one stepped back.
-    let mut solved = (scale, speed);
+    // The local tightening (every limit, per grid interval of the TOPP solve) that the rounds
+    // build where the smoothing exceeds a limit, as places for Limits::with_local_scale.
+    let mut local: Vec<f64> = Vec::new();
+    let mut solved = (scale, speed, local.clone());
     let mut retreats = 0;
     let said = |scale: &[f64; 4], speed: f64| {
         format!(
@@ -1306,10 +1365,12 @@ pub fn parameterize_jerk(
         )
     };
     for round in 1..=MAX_ROUNDS {
-        let lim = if scale == [1.0; 4] && speed == 1.0 {
+        let lim = if scale == [1.0; 4] && speed == 1.0 && local.iter().all(|f| *f == 1.0) {
             limits.clone()
         } else {
-            scaled(limits, &scale, speed)
+            let mut places = limits.local_scale().to_vec();
+            places.extend(local_places(grid.as_deref().unwrap_or(&[]), &local));
+            scaled(limits, &scale, speed).with_local_scale(&places)?
         };
         let base = match parameterize(path, &lim, options) {
             Ok(b) => b,
@@ -1322,6 +1383,9 @@ pub fn parameterize_jerk(
                         scale[k] = 0.5 * (scale[k] + solved.0[k]);
                     }
                     speed = 0.5 * (speed + solved.1);
+                    for (f, g) in local.iter_mut().zip(&solved.2) {
+                        *f = (*f * g).sqrt();
+                    }
                     continue;
                 }
                 return Err(Error::infeasible(format!(
@@ -1331,9 +1395,11 @@ pub fn parameterize_jerk(
             }
             Err(e) => return Err(e),
         };
-        solved = (scale, speed);
+        solved = (scale, speed, local.clone());
         if plain.is_none() {
             plain = Some(base.duration());
+            grid = Some(base.grid().to_vec());
+            local = vec![1.0; base.grid().len() - 1];
         }
         let bt = BaseTiming::new(&base);
         let win = match choose_window(&bt, s0, path, jerk, floor) {
@@ -1355,6 +1421,7 @@ pub fn parameterize_jerk(
                 window: win,
                 scale,
                 speed,
+                local: local_places(grid.as_deref().unwrap_or(&[]), &local),
                 rounds: round,
                 boxes: cert.boxes,
                 tau,
@@ -1374,12 +1441,37 @@ pub fn parameterize_jerk(
         }
         last = Some(worst);
         let [rv, ra, rj, rt, rc] = cert.ratio;
-        // Each kind of limit that failed is tightened by its excess (the smoothing's own
-        // excess scales with the timing it smooths), and a little more so that the next round
-        // does not land on the limit.
-        for (k, r) in [rv, ra, rt, rc].into_iter().enumerate() {
-            if r > 1.0 {
-                scale[k] *= (1.0 - 1e-4) / r;
+        if round <= LOCAL_ROUNDS {
+            // Where a limit fails at time t, the smoothed state averages the TOPP result over
+            // [t - T, t]: every limit there (and a quarter window around) is tightened by the
+            // excess (the smoothing's own excess scales with the timing it smooths), and a
+            // little more so that the next round does not land on the limit.
+            let g = grid.as_deref().unwrap_or(&[]);
+            let mut need = vec![1.0f64; local.len()];
+            let pad = 0.25 * win;
+            for &(t, r) in &cert.places {
+                let a = s0 + bt.s_at(t - win - pad);
+                let b = s0 + bt.s_at(t + pad);
+                let first = g.partition_point(|x| *x <= a).saturating_sub(1);
+                for i in first..need.len() {
+                    if g[i] > b {
+                        break;
+                    }
+                    need[i] = need[i].max(r);
+                }
+            }
+            for (f, r) in local.iter_mut().zip(&need) {
+                if *r > 1.0 {
+                    *f *= (1.0 - 1e-3) / r;
+                }
+            }
+        } else {
+            // The local tightening did not settle: each kind of limit that failed is tightened
+            // everywhere by its excess.
+            for (k, r) in [rv, ra, rt, rc].into_iter().enumerate() {
+                if r > 1.0 {
+                    scale[k] *= (1.0 - 1e-4) / r;
+                }
             }
         }
         // The jerk over its limit between the samples: a longer window for its first term and

@@ -81,6 +81,9 @@ pub struct Limits {
     pub torque: Option<Torque>,
     /// The tool-point speed.
     pub tcp_speed: Option<TcpSpeed>,
+    /// Places where every limit is tightened: `(s_from, s_to, factor)`, see
+    /// [`Limits::with_local_scale`].
+    local: Vec<(f64, f64, f64)>,
 }
 impl Limits {
     /// Symmetric limits `|q̇_j| ≤ v_j`, `|q̈_j| ≤ a_j`.
@@ -153,6 +156,7 @@ impl Limits {
             acceleration_upper: au.to_vec(),
             torque: None,
             tcp_speed: None,
+            local: Vec::new(),
         })
     }
 
@@ -195,6 +199,59 @@ impl Limits {
             }
         }
         Ok(())
+    }
+
+    /// These limits tightened in places: on every grid interval that overlaps
+    /// `[s_from, s_to]` of an entry, every limit (velocity, acceleration, torque, tool speed) is
+    /// multiplied by its `factor` (the smallest where entries overlap). The jerk smoothing
+    /// leaves room with it where its average would exceed a limit.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a factor outside `(0, 1]` or an `s_to` below `s_from`
+    /// (or NaN).
+    pub fn with_local_scale(mut self, places: &[(f64, f64, f64)]) -> Result<Self> {
+        for (k, &(a, b, f)) in places.iter().enumerate() {
+            if !(f > 0.0 && f <= 1.0) {
+                return Err(Error::invalid(
+                    format!("local_scale[{k}].factor"),
+                    f,
+                    "a factor in (0, 1]",
+                ));
+            }
+            if b.is_nan() || a.is_nan() || b < a {
+                return Err(Error::invalid(
+                    format!("local_scale[{k}].s_to"),
+                    b,
+                    format!("a path parameter >= s_from = {a}"),
+                ));
+            }
+        }
+        self.local = places.to_vec();
+        Ok(self)
+    }
+
+    /// The places of [`Limits::with_local_scale`].
+    #[must_use]
+    pub fn local_scale(&self) -> &[(f64, f64, f64)] {
+        &self.local
+    }
+
+    /// The factor of each grid interval from the local scale (1 where none applies).
+    fn interval_scales(&self, s: &[f64]) -> Vec<f64> {
+        let mut sc = vec![1.0; s.len() - 1];
+        for &(a, b, f) in &self.local {
+            // The intervals [s_i, s_i+1] that overlap [a, b].
+            let first = s.partition_point(|x| *x <= a).saturating_sub(1);
+            for i in first..sc.len() {
+                if s[i] > b {
+                    break;
+                }
+                if s[i + 1] >= a {
+                    sc[i] = f64::min(sc[i], f);
+                }
+            }
+        }
+        sc
     }
 
     fn dof(&self) -> usize {
@@ -1714,7 +1771,7 @@ pub fn parameterize(
     *s.last_mut().expect("non-empty") = s1;
     let pre = precompute(path, s, limits);
     let m = pre.intervals();
-    let mut sc = vec![1.0; m];
+    let mut sc = limits.interval_scales(&pre.s);
     let (xs, xe) = (options.start_speed.powi(2), options.end_speed.powi(2));
     let mut h = Vec::with_capacity(8 * n + 16);
     // The viscous term's tangent points follow the previous solution (the first from a solve

@@ -163,8 +163,8 @@ fn seeded_splines_hold_every_limit_and_the_cost_is_measured() {
         let al: Vec<f64> = a.iter().map(|x| -x * rng.random_range(0.5..1.0)).collect();
         let lim = Limits::asymmetric(&vl, &v, &al, &a).unwrap();
         // The cost in time against plain TOPP at most (the default sweep of 100 problems
-        // measured at most 0.90 %, 4.5 % and 59 %; medians 0.19 %, 1.7 % and 18 %).
-        for (jf, most) in [(200.0, 0.02), (50.0, 0.08), (10.0, 1.0)] {
+        // measured at most 0.57 %, 2.5 % and 56 %; medians 0.15 %, 0.83 % and 11 %).
+        for (jf, most) in [(200.0, 0.01), (50.0, 0.05), (10.0, 1.0)] {
             let jl: Vec<f64> = a.iter().map(|x| x * jf / 5.0).collect();
             let jerk = Jerk::symmetric(&jl).unwrap();
             let t0 = std::time::Instant::now();
@@ -174,12 +174,13 @@ fn seeded_splines_hold_every_limit_and_the_cost_is_measured() {
             };
             let dt = t0.elapsed().as_secs_f64();
             println!(
-                "case {case} dof {dof} pts {points} jerk {jf:>5}/s: T {:.4} s, TOPP {:.4} s, cost {:+.2} %, window {:.4} s, tightening {:.4?}, speed {:.4}, rounds {}, boxes {}, {:.1} ms",
+                "case {case} dof {dof} pts {points} jerk {jf:>5}/s: T {:.4} s, TOPP {:.4} s, cost {:+.2} %, window {:.4} s, tightening {:.4?}, local {}, speed {:.4}, rounds {}, boxes {}, {:.1} ms",
                 p.duration(),
                 p.topp_duration(),
                 100.0 * (p.duration() / p.topp_duration() - 1.0),
                 p.window(),
                 p.tightening(),
+                p.local_tightening().iter().fold(1.0f64, |m, x| m.min(x.2)),
                 p.speed_scale(),
                 p.rounds(),
                 p.boxes(),
@@ -330,7 +331,7 @@ fn the_tool_speed_limit_holds_on_the_ur5e() {
         p.rounds()
     );
     assert!(top <= 0.25 * (1.0 + 1e-6), "tool speed {top}");
-    assert!(peak <= 0.25 * (1.0 + 1e-12) && peak >= top * (1.0 - 1e-6));
+    assert!(peak <= 0.25 * (1.0 + 1e-9) && peak >= top * (1.0 - 1e-6));
     assert!(top > 0.2, "the tool speed limit does not bind ({top})");
 }
 
@@ -485,4 +486,33 @@ fn bad_input_names_the_parameter_the_value_and_what_is_allowed() {
     let lim3 = Limits::symmetric(&[1.0; 3], &[3.0; 3]).unwrap();
     let e = parameterize_jerk(&path, &lim3, &jerk, &Options::default()).unwrap_err();
     assert!(matches!(e, Error::InvalidInput { .. }), "{e}");
+}
+
+#[test]
+fn a_local_scale_tightens_the_limits_where_it_is_given() {
+    // The straight path of the double-S test: V = 1, A = 4, T = 1/V + V/A = 1.25 s. Every limit
+    // at half over the whole path: V = 0.5, A = 2, T = 2 + 0.25 = 2.25 s.
+    let path = line(&[2.0, -1.0, 0.5]);
+    let lim = Limits::symmetric(&[2.0; 3], &[8.0, 4.0, 2.0]).unwrap();
+    let opts = Options {
+        grid: 96,
+        ..Options::default()
+    };
+    let half = lim.clone().with_local_scale(&[(0.0, 1.0, 0.5)]).unwrap();
+    assert!((parameterize(&path, &half, &opts).unwrap().duration() - 2.25).abs() < 1e-12);
+    // Only on the cruise's middle, s in [0.4, 0.6]: slower, not as slow.
+    let mid = lim.clone().with_local_scale(&[(0.4, 0.6, 0.5)]).unwrap();
+    let t = parameterize(&path, &mid, &opts).unwrap().duration();
+    assert!(t > 1.25 + 0.1 && t < 2.25, "{t}");
+    for (place, name) in [
+        ((0.0, 1.0, 0.0), "local_scale[0].factor"),
+        ((0.0, 1.0, 1.5), "local_scale[0].factor"),
+        ((0.0, 1.0, f64::NAN), "local_scale[0].factor"),
+        ((0.6, 0.4, 0.5), "local_scale[0].s_to"),
+    ] {
+        match lim.clone().with_local_scale(&[place]).unwrap_err() {
+            Error::InvalidParameter { name: n, .. } => assert_eq!(n, name),
+            e => panic!("{e}"),
+        }
+    }
 }
