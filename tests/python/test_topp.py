@@ -314,8 +314,9 @@ def test_jerk_on_one_joint_where_the_window_outgrows_the_ramp_or_the_cruise():
     # V = 1, A = 4 over h = 1: the TOPP trapezoid ramps for 0.25 s and cruises for 0.75 s. With
     # J = 10 the window A/J = 0.4 s is longer than the ramp: 1.1 % longer than the optimum. With
     # J = 4 a window between the cruise and the whole motion would average the acceleration with
-    # the deceleration, so the window is the whole motion (1.25 s): 25 % longer.
-    for j, lo, hi in ((10.0, 1.0105, 1.0115), (4.0, 1.2495, 1.2505)):
+    # the deceleration, so at full speed the window is the whole motion (25 % longer); a slower
+    # TOPP result with a shorter window is 9.7 % longer.
+    for j, lo, hi in ((10.0, 1.0105, 1.0115), (4.0, 1.0965, 1.0975)):
         r = soave.topp([0.0, 1.0], [[0.0], [1.0]], 1.0, 4.0, bc="natural", jerk=j)
         ratio = r.duration / ruckig_duration(1.0, 1.0, 4.0, j)
         assert lo <= ratio <= hi, (j, ratio)

@@ -21,7 +21,10 @@
 //! Its first term falls as `1/T`; the window is the shortest (found by bisection on samples of
 //! the joint jerk) that brings every joint within its jerk limit. On a straight path this is the
 //! double-S profile: a trapezoidal `ṡ` averaged over `T = A/J` has the trapezoidal acceleration
-//! of the minimum-time jerk-limited motion, whose duration is the trapezoid's plus `A/J`.
+//! of the minimum-time jerk-limited motion, whose duration is the trapezoid's plus `A/J`. Where
+//! the window is long against the motion, a golden-section search over a speed factor (the TOPP
+//! velocity limits times it, the accelerations times its square: `s̈`, and with it the window,
+//! scales with its square) takes the shortest TOPP duration plus window.
 //!
 //! # The certificate
 //! On a time box inside one piece the ranges of `S`, `Ṡ`, `S̈`, `S⃛` are exact (polynomials in
@@ -68,6 +71,9 @@ use soave_robot::{rnea_with, Friction, JointKind, Model};
 pub const MAX_ROUNDS: usize = 16;
 /// Rounds that tighten the limits where they fail; later rounds tighten them everywhere.
 const LOCAL_ROUNDS: usize = 8;
+/// A window longer than this share of the TOPP result's duration starts a search for a slower
+/// speed (the window then costs more than slowing down would).
+const SLOW_WHEN: f64 = 0.25;
 /// Relative tolerance of the certificate: an enclosure within `limit · (1 + CERT_TOL)` holds.
 /// (Where a value touches its limit, as the plain TOPP result does at its grid points, the
 /// boxes must be bisected until their enclosures are within it of the limit.)
@@ -739,6 +745,52 @@ fn widen(x: Iv) -> Iv {
     }
 }
 
+/// The speed factor below 1 (velocity limits times it, accelerations times its square) whose
+/// TOPP result and window add up to the shortest motion, by golden-section search; 1 where
+/// none is shorter than `at_one` (the duration at full speed).
+fn best_speed(
+    path: &JointPath,
+    limits: &Limits,
+    options: &Options,
+    jerk: &Jerk,
+    s0: f64,
+    at_one: f64,
+) -> f64 {
+    let total = |k: f64| -> f64 {
+        let lim = scaled(limits, &[1.0; 4], k);
+        let Ok(b) = parameterize(path, &lim, options) else {
+            return f64::INFINITY;
+        };
+        let bt = BaseTiming::new(&b);
+        choose_window(&bt, s0, path, jerk, 0.0).map_or(f64::INFINITY, |w| b.duration() + w)
+    };
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (0.05f64, 1.0f64);
+    let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
+    let (mut f1, mut f2) = (total(x1), total(x2));
+    for _ in 0..14 {
+        if f1 <= f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = total(x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = total(x2);
+        }
+    }
+    let (k, f) = if f1 <= f2 { (x1, f1) } else { (x2, f2) };
+    if f < at_one * (1.0 - 1e-3) {
+        k
+    } else {
+        1.0
+    }
+}
+
 /// The local factors per grid interval as places `(s_from, s_to, factor)`, runs of one factor
 /// merged. A place covers the inside of its intervals (a little inside their ends), so that it
 /// reaches no neighbour.
@@ -1144,7 +1196,15 @@ fn certify(
                     Iv::point(pt[3]) + snap * half,
                 );
                 let e_a = meet(r1 * acc + r2 * v2, Iv::point(pt[2]) + e_j * half);
-                let e_v = widen(meet(r1 * v, Iv::point(pt[1]) + e_a * half));
+                let mut e_v = widen(meet(r1 * v, Iv::point(pt[1]) + e_a * half));
+                // ṡ ≥ 0: where q' keeps its sign on the box, so does q̇ (the rounding margin
+                // must not put the other sign in, which would bring the other side's Coulomb
+                // friction into the torque enclosure).
+                if r1.lo > 0.0 {
+                    e_v.lo = e_v.lo.max(0.0);
+                } else if r1.hi < 0.0 {
+                    e_v.hi = e_v.hi.min(0.0);
+                }
                 let e_a = widen(e_a);
                 let e_j = widen(e_j);
                 w.ej[j] = e_j;
@@ -1349,6 +1409,7 @@ pub fn parameterize_jerk(
     // The tightening of each kind of limit (velocity, acceleration, torque, tool speed).
     let (mut scale, mut speed, mut floor) = ([1.0f64; 4], 1.0f64, 0.0f64);
     let mut plain = None;
+    let mut searched = false;
     let mut grid: Option<Vec<f64>> = None;
     let mut last: Option<Excess> = None;
     // The last tightening whose TOPP solve succeeded, and how often a failed one stepped back.
@@ -1412,6 +1473,16 @@ pub fn parameterize_jerk(
                 continue;
             }
         };
+        if round == 1 && !searched && win > SLOW_WHEN * base.duration() {
+            // A window long against the motion: a slower TOPP result needs a shorter one (its
+            // s̈ scales with the square of the speed), which can make the whole shorter.
+            searched = true;
+            let k = best_speed(path, limits, options, jerk, s0, base.duration() + win);
+            if k < 1.0 {
+                speed = k;
+                continue;
+            }
+        }
         let (tau, c) = smooth(&bt, s0, win);
         let cert = certify(&tau, &c, path, &pr, limits, jerk, &mut w);
         let Some(worst) = cert.worst else {

@@ -108,13 +108,14 @@ fn a_straight_path_is_the_double_s_optimum() {
     // window that the window search leaves. The third: the window A/J = 0.4 s is longer than
     // the ramp (0.25 s), where the double S no longer reaches A: 1.1 % longer. The fourth:
     // A/J = 1 s, and a window between the cruise (0.75 s) and the whole motion (1.25 s) would
-    // average the acceleration with the deceleration (jerk 2A/T), so the window is the whole
-    // TOPP motion and the jerk reaches only A/T = 0.8 J: 25 % longer than the optimum.
+    // average the acceleration with the deceleration (jerk 2A/T): at full speed the window is
+    // the whole TOPP motion (2.5 s in all, 25 % longer than the optimum); a slower TOPP result
+    // (0.73 s window) takes 2.194 s, 9.7 % longer.
     for (jl, v, a, j, grid, most, reached) in [
         ([80.0, 20.0, 10.0], 1.0, 4.0, 20.0, 96, 1.0002, 0.998),
         ([400.0, 200.0, 100.0], 1.0, 4.0, 200.0, 1000, 1.00002, 0.998),
         ([40.0, 10.0, 5.0], 1.0, 4.0, 10.0, 1000, 1.012, 0.998),
-        ([8.0, 4.0, 2.0], 1.0, 4.0, 4.0, 1000, 1.2501, 0.799),
+        ([8.0, 4.0, 2.0], 1.0, 4.0, 4.0, 1000, 1.0970, 0.95),
     ] {
         let jerk = Jerk::symmetric(&jl).unwrap();
         let opts = Options {
@@ -163,8 +164,8 @@ fn seeded_splines_hold_every_limit_and_the_cost_is_measured() {
         let al: Vec<f64> = a.iter().map(|x| -x * rng.random_range(0.5..1.0)).collect();
         let lim = Limits::asymmetric(&vl, &v, &al, &a).unwrap();
         // The cost in time against plain TOPP at most (the default sweep of 100 problems
-        // measured at most 0.57 %, 2.5 % and 56 %; medians 0.15 %, 0.83 % and 11 %).
-        for (jf, most) in [(200.0, 0.01), (50.0, 0.05), (10.0, 1.0)] {
+        // measured at most 0.57 %, 2.5 % and 31 %; medians 0.15 %, 0.83 % and 11 %).
+        for (jf, most) in [(200.0, 0.01), (50.0, 0.05), (10.0, 0.5)] {
             let jl: Vec<f64> = a.iter().map(|x| x * jf / 5.0).collect();
             let jerk = Jerk::symmetric(&jl).unwrap();
             let t0 = std::time::Instant::now();
@@ -515,4 +516,30 @@ fn a_local_scale_tightens_the_limits_where_it_is_given() {
             e => panic!("{e}"),
         }
     }
+}
+
+#[test]
+fn a_jerk_limit_far_below_the_path_needs_is_met_by_a_slower_motion() {
+    // Twenty waypoints and a jerk limit of 5 rad/s³: at the TOPP speed the window would be
+    // 30.7 s against a 17.2 s motion (47.9 s in all); a slower TOPP result (its s̈ scales with
+    // the square of the speed) needs a shorter one, and the whole is shorter.
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let path = random_path(&mut rng, 3, 20, 2.0);
+    let lim = Limits::symmetric(&[3.0; 3], &[10.0; 3]).unwrap();
+    let jerk = Jerk::symmetric(&[5.0; 3]).unwrap();
+    let p = parameterize_jerk(&path, &lim, &jerk, &Options::default()).unwrap();
+    println!(
+        "jerk 5: {:.3} s against TOPP {:.3} s, window {:.3} s, speed {:.4}",
+        p.duration(),
+        p.topp_duration(),
+        p.window(),
+        p.speed_scale()
+    );
+    assert!(p.speed_scale() < 0.8, "{}", p.speed_scale());
+    assert!(p.duration() < 42.0 && p.duration() > p.topp_duration());
+    let ts = times(&p, &mut rng);
+    let (worst, reach) = kinematic_excess(&p, &lim, &jerk, &ts);
+    assert!(worst <= 1e-9, "excess {worst:e}");
+    assert!(reach > 0.95, "the jerk limit does not bind ({reach})");
+    rest_at_both_ends(&p);
 }
