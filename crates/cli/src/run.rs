@@ -221,6 +221,19 @@ pub fn run(a: RunArgs) -> Result<()> {
                 f.reason
             );
         }
+        for f in &u.topp_only {
+            eprintln!(
+                "{shown}:{}: warning: the {} move to {} runs with TOPP's timing only: its uniform timing fails: {}",
+                f.line,
+                match f.kind {
+                    soave_pdl::arm::MoveKind::Joint => "joint",
+                    soave_pdl::arm::MoveKind::Linear => "linear",
+                    soave_pdl::arm::MoveKind::Circular => "circular",
+                },
+                f.target,
+                f.reason
+            );
+        }
     }
     let written = output::write_dir(&out, &result, &report)?;
     if let Some(p) = &a.plot {

@@ -195,6 +195,8 @@ struct Rec {
     deviation: Option<f64>,
     /// Why TOPP could not time a move that asked for it (it then keeps the uniform timing).
     fallback: Option<String>,
+    /// Why the uniform timing of a move that asked for TOPP failed, where TOPP timed it.
+    uniform_failure: Option<String>,
 }
 
 /// A run of moves each of which (but the last) blends into the next.
@@ -301,6 +303,26 @@ pub struct ToppFallback {
     pub reason: String,
 }
 
+/// A move that asked for TOPP whose uniform timing failed (a torque still over its effort limit
+/// after the program's passes of slowing, for one): TOPP timed it instead of the run stopping
+/// (`time_optimal.topp_only` in summary.json).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ToppOnly {
+    /// The statement's line (1-based).
+    pub line: u32,
+    /// The move's trajectory.
+    #[serde(rename = "type")]
+    pub kind: MoveKind,
+    /// The destination as messages name it.
+    pub target: String,
+    /// Always `None` (null in summary.json): the move has no uniform timing.
+    pub duration_uniform: Option<f64>,
+    /// Its duration under TOPP [s].
+    pub duration_topp: f64,
+    /// Why the uniform timing failed.
+    pub reason: String,
+}
+
 /// What TOPP timing saved over a run ([`SimArm::time_optimal_use`]; `time_optimal` in
 /// summary.json).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -328,6 +350,11 @@ pub struct TimeOptimalUse {
     pub fallbacks: usize,
     /// Those moves, in queueing order, with the reason.
     pub fallback: Vec<ToppFallback>,
+    /// Moves that asked for TOPP whose uniform timing failed and that TOPP timed (not counted
+    /// in `moves` and the durations above, which compare the two timings).
+    pub moves_topp_only: usize,
+    /// Those moves, in queueing order, with the reason the uniform timing failed.
+    pub topp_only: Vec<ToppOnly>,
 }
 
 /// The home posture used when the caller gives none: for the PUMA 560 `(0, 0.8, -0.8, 0, 0.5,
@@ -678,8 +705,9 @@ impl SimArm {
     /// programmed linear speed times the speed override; under the model's velocity limits
     /// times the speed override, its acceleration limits times the lower of the acceleration
     /// and deceleration overrides, and its effort limits (friction included). A move TOPP
-    /// cannot time keeps the uniform timing and is reported ([`TimeOptimalUse::fallback`]).
-    /// Blended moves keep their timing. Off by default.
+    /// cannot time keeps the uniform timing and is reported ([`TimeOptimalUse::fallback`]);
+    /// one whose uniform timing fails is timed by TOPP alone where TOPP can time it
+    /// ([`TimeOptimalUse::topp_only`]). Blended moves keep their timing. Off by default.
     pub fn set_time_optimal(&mut self, on: bool) {
         self.time_optimal = on;
     }
@@ -711,7 +739,7 @@ impl SimArm {
             && self
                 .recs
                 .iter()
-                .all(|r| r.uniform.is_none() && r.fallback.is_none())
+                .all(|r| r.uniform.is_none() && r.fallback.is_none() && r.uniform_failure.is_none())
         {
             return None;
         }
@@ -726,6 +754,8 @@ impl SimArm {
             max_path_deviation: 0.0,
             fallbacks: 0,
             fallback: Vec::new(),
+            moves_topp_only: 0,
+            topp_only: Vec::new(),
         };
         for r in &self.recs {
             if let Some((uniform, topp)) = r.uniform {
@@ -737,6 +767,17 @@ impl SimArm {
                 u.duration_optimal += r.seg.duration();
                 u.max_path_deviation = u.max_path_deviation.max(r.deviation.unwrap_or(0.0));
             }
+            if let Some(reason) = &r.uniform_failure {
+                u.max_path_deviation = u.max_path_deviation.max(r.deviation.unwrap_or(0.0));
+                u.topp_only.push(ToppOnly {
+                    line: r.line,
+                    kind: r.kind,
+                    target: r.label.clone(),
+                    duration_uniform: None,
+                    duration_topp: r.seg.duration(),
+                    reason: reason.clone(),
+                });
+            }
             if let Some(reason) = &r.fallback {
                 u.fallback.push(ToppFallback {
                     line: r.line,
@@ -747,6 +788,7 @@ impl SimArm {
             }
         }
         u.fallbacks = u.fallback.len();
+        u.moves_topp_only = u.topp_only.len();
         u.saved = u.duration_uniform - u.duration_optimal;
         Some(u)
     }
@@ -772,8 +814,15 @@ impl SimArm {
     /// (a joint move along the same straight line, a linear or circular move along its own
     /// path), slowed as the final plan would slow it where that plan's certificate finds a
     /// limit exceeded between TOPP's grid points; where TOPP cannot time it, says why (the
-    /// move keeps the uniform timing).
-    fn time_optimally(&self, rec: &mut Rec, qi: &[f64], s: &MoveSettings) -> Result<(), String> {
+    /// move keeps the uniform timing). With `instead` (the uniform timing failed), TOPP's
+    /// timing replaces it whatever their durations.
+    fn time_optimally(
+        &self,
+        rec: &mut Rec,
+        qi: &[f64],
+        s: &MoveSettings,
+        instead: bool,
+    ) -> Result<(), String> {
         if rec.seg.duration() <= 0.0 || (qi == rec.qf.as_slice() && rec.cart.is_none()) {
             return Ok(());
         }
@@ -817,8 +866,12 @@ impl SimArm {
         // TOPP bounds the friction soundly but not tightly (Coulomb friction of either sign at
         // rest, viscous friction by a chord): where that makes it slower than the uniform
         // timing, whose torque the certificate bounds exactly, the move keeps the uniform one
-        rec.uniform = Some((rec.seg.duration(), seg.duration()));
         rec.deviation = deviation;
+        if instead {
+            (rec.seg, rec.joint, rec.linear) = (seg, None, None);
+            return Ok(());
+        }
+        rec.uniform = Some((rec.seg.duration(), seg.duration()));
         if seg.duration() < rec.seg.duration() {
             (rec.seg, rec.joint, rec.linear) = (seg, None, None);
         }
@@ -1420,6 +1473,7 @@ impl Arm for SimArm {
             cart,
             deviation: None,
             fallback: None,
+            uniform_failure: None,
         };
         let queued = self.room_at(now, s.queue_depth);
         let index = self.recs.len();
@@ -1492,13 +1546,30 @@ impl Arm for SimArm {
             let chain = self.chains.last_mut().expect("checked above");
             chain.last = index;
         } else {
-            self.plan_alone(&mut rec, &qi, s)?;
             let topp = self.time_optimal || s.spd_opt == SpdOpt::Topp;
-            if topp && matches!(rec.end, End::Fine) {
-                // a move TOPP cannot time runs with the uniform timing, which worked
-                if let Err(reason) = self.time_optimally(&mut rec, &qi, s) {
-                    rec.fallback = Some(reason);
+            let asks = topp && matches!(rec.end, End::Fine);
+            match self.plan_alone(&mut rec, &qi, s) {
+                Ok(()) if asks => {
+                    // a move TOPP cannot time runs with the uniform timing, which worked
+                    if let Err(reason) = self.time_optimally(&mut rec, &qi, s, false) {
+                        rec.fallback = Some(reason);
+                    }
                 }
+                Ok(()) => {}
+                Err(fault) if asks => {
+                    // the uniform timing cannot hold the limits: TOPP's may, and it was asked
+                    if let Err(reason) = self.time_optimally(&mut rec, &qi, s, true) {
+                        return Err(ArmFault::new(
+                            fault.code,
+                            format!(
+                                "{}; its time-optimal timing fails too: {reason}",
+                                fault.message
+                            ),
+                        ));
+                    }
+                    rec.uniform_failure = Some(fault.message);
+                }
+                Err(fault) => return Err(fault),
             }
             self.stop_last()?;
             let prev_finish = self.recs.last().map_or(0.0, |r| r.finish);

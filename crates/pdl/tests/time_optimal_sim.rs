@@ -209,6 +209,20 @@ fn where_the_uniform_timing_fails_too_the_move_stops_the_run() {
         "{}",
         e.message
     );
+    // TOPP was asked for: it was tried where the uniform timing failed, and failed too
+    assert!(
+        e.message.contains("; its time-optimal timing fails too: "),
+        "{}",
+        e.message
+    );
+    // without TOPP the same move stops the run with the uniform timing's reason alone
+    let mut plain = SimArm::at_home(Arc::clone(&weak), 0.002).unwrap();
+    let u = plain.queue(0.0, &cmds[0]).unwrap_err();
+    assert!(
+        e.message.starts_with(&u.message) && !u.message.contains("time-optimal timing"),
+        "{}",
+        u.message
+    );
 }
 
 #[test]
@@ -260,4 +274,125 @@ END t
     // the move back did not ask: uniform, the same as without SPD_TOPP
     let (d1, d1u) = (topp[1].1 - topp[1].0, uniform[1].1 - uniform[1].0);
     assert!((d1 - d1u).abs() < 1e-9, "{d1} {d1u}");
+}
+
+/// A 6R arm in URDF with offsets everywhere (no closed-form IK), masses and no acceleration
+/// limits (the planners take each joint's velocity limit per second); its base joint's effort
+/// limit is `EFFORT1` [N·m].
+const ARM6_URDF: &str = r#"<?xml version="1.0"?>
+<robot name="arm6m">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0 0 0.05"/><mass value="4"/><inertia ixx="0.02" iyy="0.02" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0 0 0.2"/><mass value="5"/><inertia ixx="0.08" iyy="0.08" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l3"><inertial><origin xyz="0.15 0 0.02"/><mass value="3"/><inertia ixx="0.01" iyy="0.03" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l4"><inertial><origin xyz="0.03 0 0"/><mass value="1.2"/><inertia ixx="0.002" iyy="0.002" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l5"><inertial><origin xyz="0.02 0 0"/><mass value="0.8"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l6"><inertial><origin xyz="0.03 0 0"/><mass value="0.4"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tool"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="EFFORT1" velocity="2"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.05 0.08 0"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="120" velocity="2"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0 -0.02 0.4"/><axis xyz="0 1 0"/><limit lower="-2.8" upper="2.8" effort="60" velocity="2.5"/></joint>
+  <joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/>
+    <origin xyz="0.3 0.03 0.04"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="20" velocity="3"/></joint>
+  <joint name="j5" type="revolute"><parent link="l4"/><child link="l5"/>
+    <origin xyz="0.06 0 0.02"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="20" velocity="3"/></joint>
+  <joint name="j6" type="revolute"><parent link="l5"/><child link="l6"/>
+    <origin xyz="0.05 0.01 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="10" velocity="4"/></joint>
+  <joint name="flange" type="fixed"><parent link="l6"/><child link="tool"/><origin xyz="0.08 0 0"/></joint>
+</robot>"#;
+
+#[test]
+fn where_the_uniform_timing_fails_but_topp_can_time_the_move_topp_times_it() {
+    let q0 = [0.3, 0.5, 0.9, 0.4, 0.6, 0.2];
+    let arm6 = |effort: f64| {
+        Arc::new(
+            Model::from_urdf_str(&ARM6_URDF.replace("EFFORT1", &effort.to_string()), None).unwrap(),
+        )
+    };
+    let line = |m: &Model| {
+        let p0 = soave_robot::tool_pose(m, &q0).unwrap();
+        MoveCommand {
+            arm: 1,
+            kind: MoveKind::Linear,
+            dest: Destination::To(at(
+                p0.translation.vector + Vector3::new(-0.12, 0.15, -0.1),
+                &p0,
+            )),
+            fly: false,
+            advance: false,
+            settings: MoveSettings {
+                lin_spd: 0.5,
+                ..settings()
+            },
+            target_name: Some("p7".into()),
+            line: 7,
+        }
+    };
+    let sim = |m: &Arc<Model>, topp: bool| {
+        let mut arm = SimArm::new(Arc::clone(m), &q0, 0.002).unwrap();
+        arm.set_cartesian_accelerations(1.0, 10.0).unwrap();
+        arm.set_time_optimal(topp);
+        arm
+    };
+    let weak = arm6(1.5);
+    let cmd = line(&weak);
+    // without TOPP the run stops: slowing uniformly does not bring the base joint's torque
+    // within 1.5 N·m
+    let e = sim(&weak, false).queue(0.0, &cmd).unwrap_err();
+    eprintln!("uniform: {}", e.message);
+    assert!(
+        e.message.contains("'p7'")
+            && e.message
+                .contains("still over its effort limit after 8 passes"),
+        "{}",
+        e.message
+    );
+    // asked for TOPP: it times the move, and the summary says why it has no uniform timing
+    let mut arm = sim(&weak, true);
+    let q = arm.queue(0.0, &cmd).unwrap();
+    let used = arm.time_optimal_use().unwrap();
+    eprintln!("{used:?}");
+    assert_eq!(
+        (used.moves, used.moves_topp_only, used.fallbacks),
+        (0, 1, 0),
+        "{used:?}"
+    );
+    let only = &used.topp_only[0];
+    assert_eq!(
+        (only.line, only.kind, only.duration_uniform),
+        (7, MoveKind::Linear, None)
+    );
+    assert_eq!(only.reason, e.message);
+    assert!((only.duration_topp - (q.end - q.start)).abs() < 1e-9);
+    assert!(used.max_path_deviation > 0.0 && used.max_path_deviation <= 0.5e-5);
+    let json = serde_json::to_value(&used).unwrap();
+    assert!(json["topp_only"][0]["duration_uniform"].is_null(), "{json}");
+    assert_eq!(json["moves_topp_only"], 1);
+    // the final plan certifies it: the base joint's torque within its 1.5 N·m
+    let rec = arm.finish().unwrap();
+    let motion = rec.motion.unwrap();
+    let cert = motion.certificate();
+    assert!(cert.holds(soave_pdl::output::LIMIT_TOLERANCE), "{cert:?}");
+    assert!(
+        cert.peak_torque[0] <= 1.5 * (1.0 + 1e-9),
+        "{:?}",
+        cert.peak_torque
+    );
+    assert!(cert.peak_torque[0] >= 1.5 * 0.99, "{:?}", cert.peak_torque);
+    // with 100 N·m both timings exist and TOPP's is shorter than under 1.5 N·m
+    let full = arm6(100.0);
+    let mut fast = sim(&full, true);
+    let f = fast.queue(0.0, &line(&full)).unwrap();
+    let fu = fast.time_optimal_use().unwrap();
+    eprintln!(
+        "TOPP under 1.5 N·m {:.4} s; under 100 N·m {:.4} s (uniform {:.4} s)",
+        q.end - q.start,
+        f.end - f.start,
+        fu.duration_uniform
+    );
+    assert_eq!((fu.moves, fu.moves_topp_only), (1, 0));
+    assert!(q.end - q.start > f.end - f.start);
 }
