@@ -18,8 +18,8 @@
 //! q⃛ = q'(S) S⃛ + 3 q''(S) Ṡ S̈ + q'''(S) Ṡ³
 //! ```
 //!
-//! Its first term falls as `1/T`; the window is the shortest (found by bisection on samples of
-//! the joint jerk) that brings every joint within its jerk limit. On a straight path this is the
+//! Its first term falls as `1/T`; the window is the shortest (found by a scan and bisection on
+//! samples of the joint jerk) that brings every joint within its jerk limit. On a straight path this is the
 //! double-S profile: a trapezoidal `ṡ` averaged over `T = A/J` has the trapezoidal acceleration
 //! of the minimum-time jerk-limited motion, whose duration is the trapezoid's plus `A/J`. Where
 //! the window is long against the motion, a golden-section search over a speed factor (the TOPP
@@ -28,15 +28,15 @@
 //!
 //! # The certificate
 //! On a time box inside one piece the ranges of `S`, `Ṡ`, `S̈`, `S⃛` are exact (polynomials in
-//! `t`, `S` monotone), and those of `q`, `q'`, `q''`, `q'''` on the `s`-range are exact from the
+//! `t`, `S` monotone), and those of `q` to `q''''` on the `s`-range are exact from the
 //! path's polynomials (ends and roots of the derivative; a Bernstein enclosure for degrees above
 //! three). Interval products then enclose `q̇`, `q̈` and `q⃛` over the box, intersected with
 //! their mean value forms about the box's middle (each quantity's value there plus the
 //! enclosure of its time derivative times the half-width; the snap `d q⃛/dt` needs `q''''`),
 //! which stay tight where the terms cancel, as where the acceleration follows its limit; the
 //! mean value forms are used only where the box's `s`-range lies in one polynomial piece of the
-//! path (its derivatives may jump at the breaks). The torque is
-//! enclosed by the interval Newton–Euler recursion of soave-robot on the same boxes (friction
+//! path (its derivatives may jump at the breaks). The torque is enclosed by the interval
+//! Newton–Euler recursion of soave-robot on the same boxes (friction
 //! included as the limit asks), the tool speed by the interval forward recursion of the link
 //! velocities. A box whose enclosure is not within every limit, or is looser than a small
 //! tolerance above the value reached at its middle, is bisected. The rounding of floating point
@@ -51,9 +51,8 @@
 //! between samples, it widens the window and slows the motion by its excess; then it solves
 //! again, up to [`MAX_ROUNDS`]. Where the path's own geometry (`q''' ṡ³`) needs more than the
 //! jerk limit at the TOPP speed, the velocity and acceleration limits of the solve are scaled
-//! down as a time scaling would. A
-//! result is returned only when every box holds; otherwise the error names the limit, the joint,
-//! the time and the place on the path.
+//! down as a time scaling would. A result is returned only when every box holds; otherwise the
+//! error names the limit, the joint, the time and the place on the path.
 
 // The passes index several parallel per-joint arrays with one index, as the formulas do.
 #![allow(clippy::needless_range_loop)]
@@ -1016,7 +1015,6 @@ struct CertWork {
     pqd: Vec<f64>,
     pqdd: Vec<f64>,
     pd1: Vec<f64>,
-    pd2: Vec<f64>,
     /// The interval RNEA, point RNEA buffers, and the model it runs on (friction removed where
     /// the limit leaves it out: the interval recursion always includes it).
     rnea: Option<(IntervalRnea, soave_robot::Data, Model)>,
@@ -1181,7 +1179,6 @@ fn certify(
                 w.pqd[j] = pt[1];
                 w.pqdd[j] = pt[2];
                 w.pd1[j] = d[1];
-                w.pd2[j] = d[2];
                 let [r0, r1, r2, r3, r4] = w.ranges[j];
                 // Each quantity enclosed twice, the intersection kept: by interval products,
                 // and by the mean value theorem around the middle with the enclosure of its
@@ -1391,7 +1388,6 @@ pub fn parameterize_jerk(
         pqd: vec![0.0; n],
         pqdd: vec![0.0; n],
         pd1: vec![0.0; n],
-        pd2: vec![0.0; n],
         rnea: limits.torque.as_ref().map(|t| {
             let mut m = t.model.clone();
             if !t.friction {
