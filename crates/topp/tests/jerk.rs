@@ -543,3 +543,45 @@ fn a_jerk_limit_far_below_the_path_needs_is_met_by_a_slower_motion() {
     assert!(reach > 0.95, "the jerk limit does not bind ({reach})");
     rest_at_both_ends(&p);
 }
+
+#[test]
+fn extreme_jerk_limits_give_a_result_or_a_clear_error_never_nan() {
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    for case in 0..12 {
+        let dof = rng.random_range(1..=4);
+        let points = rng.random_range(2..=8);
+        let path = random_path(&mut rng, dof, points, 2.0);
+        let v: Vec<f64> = (0..dof)
+            .map(|_| 10f64.powf(rng.random_range(-1.0..1.0)))
+            .collect();
+        let a: Vec<f64> = (0..dof)
+            .map(|_| 10f64.powf(rng.random_range(-1.0..1.5)))
+            .collect();
+        let lim = Limits::symmetric(&v, &a).unwrap();
+        let j: Vec<f64> = (0..dof)
+            .map(|_| 10f64.powf(rng.random_range(-2.0..5.0)))
+            .collect();
+        let jerk = Jerk::symmetric(&j).unwrap();
+        let opts = Options {
+            grid: rng.random_range(20..400),
+            ..Options::default()
+        };
+        match parameterize_jerk(&path, &lim, &jerk, &opts) {
+            Ok(p) => {
+                assert!(p.duration().is_finite() && p.duration() >= p.topp_duration());
+                let ts = times(&p, &mut rng);
+                let (worst, _) = kinematic_excess(&p, &lim, &jerk, &ts);
+                assert!(worst <= 1e-9, "case {case}: excess {worst:e}");
+                rest_at_both_ends(&p);
+            }
+            Err(e) => {
+                let m = e.to_string();
+                assert!(
+                    matches!(e, Error::Infeasible { .. }) && !m.contains("NaN"),
+                    "{m}"
+                );
+                println!("case {case}: {m}");
+            }
+        }
+    }
+}
