@@ -279,6 +279,16 @@ pub fn ccross<S: Scalar>(c: &Vector3<f64>, v: &Vec3<S>) -> Vec3<S> {
     ]
 }
 
+/// `v × c` for a constant `c`.
+#[must_use]
+pub fn crossc<S: Scalar>(v: &Vec3<S>, c: &Vector3<f64>) -> Vec3<S> {
+    [
+        v[1].scale(c.z) - v[2].scale(c.y),
+        v[2].scale(c.x) - v[0].scale(c.z),
+        v[0].scale(c.y) - v[1].scale(c.x),
+    ]
+}
+
 /// `m v` for a constant `m`.
 #[must_use]
 pub fn cmul<S: Scalar>(m: &Matrix3<f64>, v: &Vec3<S>) -> Vec3<S> {
@@ -494,6 +504,382 @@ impl IntervalRnea {
     }
 }
 
+/// A second-order Taylor jet of intervals: enclosures of a function of one variable `s` and
+/// of its first and second derivatives over a box of `s` (`v ∋ f(s)`, `d ∋ f'(s)`,
+/// `dd ∋ f''(s)` for every `s` in the box). Sums and products follow the sum and product
+/// rules, sin and cos the chain rule, each on the enclosures: the jet of any expression of
+/// jets encloses the values and derivatives of that expression over the box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jet {
+    v: Iv,
+    d: Iv,
+    dd: Iv,
+}
+
+impl Jet {
+    /// A jet from the enclosures of a function and its two derivatives.
+    #[must_use]
+    pub fn new(v: Iv, d: Iv, dd: Iv) -> Self {
+        Self { v, d, dd }
+    }
+
+    /// The enclosure of the value.
+    #[must_use]
+    pub fn v(&self) -> Iv {
+        self.v
+    }
+
+    /// The enclosure of the first derivative.
+    #[must_use]
+    pub fn d(&self) -> Iv {
+        self.d
+    }
+
+    /// The enclosure of the second derivative.
+    #[must_use]
+    pub fn dd(&self) -> Iv {
+        self.dd
+    }
+
+    /// Every component widened by `PAD` relative to its magnitude (plus `tiny` absolute).
+    #[must_use]
+    pub fn padded(self, tiny: f64) -> Self {
+        let p = |x: Iv| x.widen(PAD * x.mag() + tiny);
+        Self {
+            v: p(self.v),
+            d: p(self.d),
+            dd: p(self.dd),
+        }
+    }
+
+    /// The jet of `self²` (tighter than `self * self`).
+    #[must_use]
+    pub fn sqr(self) -> Self {
+        Self {
+            v: self.v.sqr(),
+            d: (self.v * self.d).scale(2.0),
+            dd: (self.d.sqr() + self.v * self.dd).scale(2.0),
+        }
+    }
+}
+
+impl Add for Jet {
+    type Output = Jet;
+    #[inline(always)]
+    fn add(self, o: Jet) -> Jet {
+        Jet {
+            v: self.v + o.v,
+            d: self.d + o.d,
+            dd: self.dd + o.dd,
+        }
+    }
+}
+
+impl Sub for Jet {
+    type Output = Jet;
+    #[inline(always)]
+    fn sub(self, o: Jet) -> Jet {
+        Jet {
+            v: self.v - o.v,
+            d: self.d - o.d,
+            dd: self.dd - o.dd,
+        }
+    }
+}
+
+impl Neg for Jet {
+    type Output = Jet;
+    #[inline(always)]
+    fn neg(self) -> Jet {
+        Jet {
+            v: -self.v,
+            d: -self.d,
+            dd: -self.dd,
+        }
+    }
+}
+
+impl Mul for Jet {
+    type Output = Jet;
+    #[inline(always)]
+    fn mul(self, o: Jet) -> Jet {
+        Jet {
+            v: self.v * o.v,
+            d: self.d * o.v + self.v * o.d,
+            dd: self.dd * o.v + (self.d * o.d).scale(2.0) + self.v * o.dd,
+        }
+    }
+}
+
+impl Scalar for Jet {
+    const ZERO: Self = Jet {
+        v: Iv::ZERO,
+        d: Iv::ZERO,
+        dd: Iv::ZERO,
+    };
+    #[inline(always)]
+    fn cst(x: f64) -> Self {
+        Jet {
+            v: Iv::point(x),
+            d: Iv::ZERO,
+            dd: Iv::ZERO,
+        }
+    }
+    #[inline(always)]
+    fn scale(self, c: f64) -> Self {
+        Jet {
+            v: self.v.scale(c),
+            d: self.d.scale(c),
+            dd: self.dd.scale(c),
+        }
+    }
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = (self.v.sin(), self.v.cos());
+        let d2 = self.d.sqr();
+        (
+            Jet {
+                v: s,
+                d: c * self.d,
+                dd: c * self.dd - s * d2,
+            },
+            Jet {
+                v: c,
+                d: -(s * self.d),
+                dd: -(c * d2) - s * self.dd,
+            },
+        )
+    }
+}
+
+/// A revolute joint about `±z`: the sign, its placement's rotation `P` and `Pᵀ`.
+type ZJoint = (f64, Matrix3<f64>, Matrix3<f64>);
+
+/// A joint's rotation `P Rot(a, q)` in the form its products are cheapest in: about `±z`
+/// (`P` constant, `Rot` by one sine and cosine: four products per rotated vector), or as a
+/// matrix (any axis; nine).
+#[derive(Debug, Clone)]
+enum Rot<S: Scalar> {
+    Z {
+        p: Matrix3<f64>,
+        pt: Matrix3<f64>,
+        s: S,
+        c: S,
+    },
+    M(Mat3<S>),
+}
+
+impl<S: Scalar> Rot<S> {
+    /// `Rᵀ v`.
+    #[inline(always)]
+    fn tmul(&self, v: &Vec3<S>) -> Vec3<S> {
+        match self {
+            Rot::Z { pt, s, c, .. } => {
+                let w = cmul(pt, v);
+                [*c * w[0] + *s * w[1], *c * w[1] - *s * w[0], w[2]]
+            }
+            Rot::M(r) => mtmul(r, v),
+        }
+    }
+
+    /// `R v`.
+    #[inline(always)]
+    fn mul(&self, v: &Vec3<S>) -> Vec3<S> {
+        match self {
+            Rot::Z { p, s, c, .. } => {
+                let w = [*c * v[0] - *s * v[1], *s * v[0] + *c * v[1], v[2]];
+                cmul(p, &w)
+            }
+            Rot::M(r) => mmul(r, v),
+        }
+    }
+}
+
+/// The torque decomposition along a path, on any [`Scalar`]: with `q(s)` and its derivatives
+/// `q'`, `q''`, the torque at `(q, q' ṡ, q' s̈ + q'' ṡ²)` is `a s̈ + b ṡ² + c` (rigid bodies and
+/// armature, no friction) with
+///
+/// ```text
+/// c = RNEA(q, 0, 0)        a = RNEA(q, 0, q') − c        b = RNEA(q, q', q'') − c
+/// ```
+///
+/// computed in one sweep (the three Newton–Euler passes share the joint rotations; the
+/// gravity and `a` passes have no velocity terms). On [`Jet`]s of `q`, `q'`, `q''` over a box
+/// of `s` it encloses `a`, `b`, `c` and their first two derivatives in `s` there. It also gives
+/// the tool point's velocity per unit of `ṡ` (`J_v(q) q'`, in the last body's axes: its norm is
+/// the tool speed per unit of path velocity).
+#[derive(Debug, Clone)]
+pub struct PathDynamics<S: Scalar> {
+    consts: Vec<JointRotation>,
+    /// Per joint: `Some((±1, P, Pᵀ))` for a revolute joint about `±z` (`P` its placement's
+    /// rotation).
+    zaxis: Vec<Option<ZJoint>>,
+    rot: Vec<Rot<S>>,
+    trans: Vec<Vec3<S>>,
+    force: Vec<[(Vec3<S>, Vec3<S>); 3]>,
+    tool: Vector3<f64>,
+    /// `a` per joint (the last [`PathDynamics::eval`]).
+    pub a: Vec<S>,
+    /// `b` per joint.
+    pub b: Vec<S>,
+    /// `c` per joint (gravity).
+    pub c: Vec<S>,
+    /// The tool point's velocity per unit of `ṡ`, in the last body's axes.
+    pub tool_velocity: Vec3<S>,
+}
+
+impl<S: Scalar> PathDynamics<S> {
+    /// Buffers for `model`.
+    #[must_use]
+    pub fn new(model: &Model) -> Self {
+        let n = model.dof();
+        let zaxis = model
+            .joints()
+            .iter()
+            .map(|j| {
+                let z = j.axis;
+                let p = *j.placement.rotation.matrix();
+                (j.kind == JointKind::Revolute && z.x == 0.0 && z.y == 0.0 && z.z.abs() == 1.0)
+                    .then_some((z.z, p, p.transpose()))
+            })
+            .collect();
+        Self {
+            consts: JointRotation::of(model),
+            zaxis,
+            rot: vec![Rot::M([[S::ZERO; 3]; 3]); n],
+            trans: vec![vzero(); n],
+            force: vec![[(vzero(), vzero()); 3]; n],
+            tool: (model.flange() * model.tool()).translation.vector,
+            a: vec![S::ZERO; n],
+            b: vec![S::ZERO; n],
+            c: vec![S::ZERO; n],
+            tool_velocity: vzero(),
+        }
+    }
+
+    /// The decomposition at `q`, `q'` (`d1`), `q''` (`d2`), each `model.dof()` long, into
+    /// `self.a`, `self.b`, `self.c` and `self.tool_velocity` (not padded for rounding).
+    pub fn eval(&mut self, model: &Model, q: &[S], d1: &[S], d2: &[S]) {
+        let g = model.base().rotation.inverse() * model.gravity();
+        let z = vzero::<S>();
+        // Pass 0 (gravity): only the linear acceleration; pass 1 (a): the accelerations;
+        // pass 2 (b): velocities and accelerations.
+        let mut g_dv = cvec::<S>(&-g);
+        let (mut a_dw, mut a_dv) = (z, z);
+        let (mut w_p, mut v_p, mut dw_p, mut dv_p) = (z, z, z, z);
+        for (i, j) in model.joints().iter().enumerate() {
+            let (r, p) = match &self.zaxis[i] {
+                Some((sign, m, mt)) => {
+                    let (sn, c) = q[i].sin_cos();
+                    (
+                        Rot::Z {
+                            p: *m,
+                            pt: *mt,
+                            s: sn.scale(*sign),
+                            c,
+                        },
+                        cvec(&j.placement.translation.vector),
+                    )
+                }
+                None => {
+                    let (r, p) = joint_local(model, &self.consts, i, q[i]);
+                    (Rot::M(r), p)
+                }
+            };
+            // w × p for the joint's offset p (a constant for a revolute joint).
+            let revolute = j.kind == JointKind::Revolute;
+            let pt = j.placement.translation.vector;
+            let xp = |w: &Vec3<S>| {
+                if revolute {
+                    crossc(w, &pt)
+                } else {
+                    cross(w, &p)
+                }
+            };
+            let ine = &j.inertial;
+            let com = ine.com;
+            // Gravity pass: dv = Rᵀ dv_p (no angular motion).
+            let dv = r.tmul(&g_dv);
+            let lin_a = dv.map(|x| x.scale(ine.mass));
+            let ang_a = ccross(&com, &lin_a);
+            self.force[i][0] = (ang_a, lin_a);
+            g_dv = dv;
+            // The `a` pass: q̇ = 0, q̈ = q'.
+            let mut dw = r.tmul(&a_dw);
+            let mut dv = r.tmul(&vadd(&a_dv, &xp(&a_dw)));
+            if revolute {
+                dw = vadd(&dw, &along(&j.axis, d1[i]));
+            } else {
+                dv = vadd(&dv, &along(&j.axis, d1[i]));
+            }
+            let lin_a = vadd(&dv, &crossc(&dw, &com)).map(|x| x.scale(ine.mass));
+            let ang_a = vadd(&cmul(&ine.inertia, &dw), &ccross(&com, &lin_a));
+            self.force[i][1] = (ang_a, lin_a);
+            a_dw = dw;
+            a_dv = dv;
+            // The `b` pass: q̇ = q', q̈ = q''.
+            let mut wv = r.tmul(&w_p);
+            let mut v = r.tmul(&vadd(&v_p, &xp(&w_p)));
+            let mut dw = r.tmul(&dw_p);
+            let mut dv = r.tmul(&vadd(&dv_p, &xp(&dw_p)));
+            let s_qd = along(&j.axis, d1[i]);
+            if revolute {
+                // (w + s) × s = w × s: the joint's own rate enters once
+                dw = vadd(&vadd(&dw, &along(&j.axis, d2[i])), &cross(&wv, &s_qd));
+                dv = vadd(&dv, &cross(&v, &s_qd));
+                wv = vadd(&wv, &s_qd);
+            } else {
+                v = vadd(&v, &s_qd);
+                dv = vadd(&vadd(&dv, &along(&j.axis, d2[i])), &cross(&wv, &s_qd));
+            }
+            let lin = vadd(&v, &crossc(&wv, &com)).map(|x| x.scale(ine.mass));
+            let ang = vadd(&cmul(&ine.inertia, &wv), &ccross(&com, &lin));
+            let lin_a = vadd(&dv, &crossc(&dw, &com)).map(|x| x.scale(ine.mass));
+            let ang_a = vadd(&cmul(&ine.inertia, &dw), &ccross(&com, &lin_a));
+            self.force[i][2] = (
+                vadd(&vadd(&ang_a, &cross(&wv, &ang)), &cross(&v, &lin)),
+                vadd(&lin_a, &cross(&wv, &lin)),
+            );
+            w_p = wv;
+            v_p = v;
+            dw_p = dw;
+            dv_p = dv;
+            self.rot[i] = r;
+            self.trans[i] = p;
+        }
+        // The tool point: v + w × p_tool = v − p_tool × w.
+        let t = ccross(&self.tool, &w_p);
+        self.tool_velocity = [v_p[0] - t[0], v_p[1] - t[1], v_p[2] - t[2]];
+        for i in (0..model.dof()).rev() {
+            let j = &model.joints()[i];
+            for k in 0..3 {
+                let (fm, fl) = self.force[i][k];
+                let tau = match j.kind {
+                    JointKind::Revolute => cdot(&j.axis, &fm),
+                    JointKind::Prismatic => cdot(&j.axis, &fl),
+                };
+                match k {
+                    0 => self.c[i] = tau,
+                    1 => self.a[i] = tau + d1[i].scale(j.armature),
+                    _ => self.b[i] = tau + d2[i].scale(j.armature),
+                }
+                if i > 0 {
+                    let r = &self.rot[i];
+                    let fl_p = r.mul(&fl);
+                    let t = if j.kind == JointKind::Revolute {
+                        ccross(&j.placement.translation.vector, &fl_p)
+                    } else {
+                        cross(&self.trans[i], &fl_p)
+                    };
+                    let fm_p = vadd(&r.mul(&fm), &t);
+                    let parent = &mut self.force[i - 1][k];
+                    parent.0 = vadd(&parent.0, &fm_p);
+                    parent.1 = vadd(&parent.1, &fl_p);
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -601,6 +987,218 @@ mod tests {
                     assert!(ir.tau[j].lo <= *t && *t <= ir.tau[j].hi);
                 }
             }
+        }
+    }
+
+    /// Coefficients (ascending) of a random cubic per joint, and the interval Horner enclosure
+    /// of a polynomial over a box (rigorous, looser than the exact range).
+    fn horner(c: &[f64], x: Iv) -> Iv {
+        c.iter()
+            .rev()
+            .fold(Iv::ZERO, |acc, &k| acc * x + Iv::point(k))
+    }
+
+    /// The exact range of a polynomial of degree at most 3 over `x` (ends and the roots of
+    /// its derivative), checked against the interval Horner enclosure.
+    fn range(c: &[f64], x: Iv) -> Iv {
+        let d = deriv(c);
+        let mut r = Iv::hull(eval(c, x.lo), eval(c, x.hi));
+        let mut crit = Vec::new();
+        match d.len() {
+            2 if d[1] != 0.0 => crit.push(-d[0] / d[1]),
+            3 if d[2] != 0.0 => {
+                let disc = d[1] * d[1] - 4.0 * d[2] * d[0];
+                if disc >= 0.0 {
+                    crit.push((-d[1] + disc.sqrt()) / (2.0 * d[2]));
+                    crit.push((-d[1] - disc.sqrt()) / (2.0 * d[2]));
+                }
+            }
+            3 if d[1] != 0.0 => crit.push(-d[0] / d[1]),
+            _ => {}
+        }
+        for t in crit {
+            if x.contains(t) {
+                r.include(eval(c, t));
+            }
+        }
+        let h = horner(c, x);
+        assert!(h.lo <= r.lo + 1e-12 && r.hi <= h.hi + 1e-12);
+        r.widen(1e-15 * (1.0 + r.mag()))
+    }
+
+    fn deriv(c: &[f64]) -> Vec<f64> {
+        (1..c.len()).map(|k| k as f64 * c[k]).collect()
+    }
+
+    fn eval(c: &[f64], x: f64) -> f64 {
+        c.iter().rev().fold(0.0, |acc, &k| acc * x + k)
+    }
+
+    /// The jets of q, q', q'' of polynomial joints over the box `x`.
+    fn path_jets(cs: &[Vec<f64>], x: Iv) -> [Vec<Jet>; 3] {
+        let mut out = [Vec::new(), Vec::new(), Vec::new()];
+        for c in cs {
+            let mut d = vec![c.clone()];
+            for k in 0..4 {
+                let next = deriv(&d[k]);
+                d.push(next);
+            }
+            let r: Vec<Iv> = d.iter().map(|p| range(p, x)).collect();
+            for k in 0..3 {
+                out[k].push(Jet::new(r[k], r[k + 1], r[k + 2]));
+            }
+        }
+        out
+    }
+
+    /// The f64 decomposition is three RNEA calls (rigid terms and armature); the tool velocity
+    /// is `J_v q'`.
+    #[test]
+    fn path_dynamics_on_points_is_the_rnea_decomposition() {
+        let rigid = crate::Terms {
+            gravity: true,
+            friction: false,
+            armature: true,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for name in ["puma560", "ur5e"] {
+            let m = crate::builtin(name).unwrap();
+            let n = m.dof();
+            let mut data = m.data();
+            let mut pd = PathDynamics::<f64>::new(&m);
+            for _ in 0..100 {
+                let r = |s: f64, rng: &mut ChaCha8Rng| -> Vec<f64> {
+                    (0..n).map(|_| rng.random_range(-s..s)).collect()
+                };
+                let (q, d1, d2) = (r(3.0, &mut rng), r(2.0, &mut rng), r(5.0, &mut rng));
+                pd.eval(&m, &q, &d1, &d2);
+                let z = vec![0.0; n];
+                let c = crate::rnea_with(&m, &mut data, &q, &z, &z, rigid)
+                    .unwrap()
+                    .to_vec();
+                let a = crate::rnea_with(&m, &mut data, &q, &z, &d1, rigid)
+                    .unwrap()
+                    .to_vec();
+                let b = crate::rnea_with(&m, &mut data, &q, &d1, &d2, rigid)
+                    .unwrap()
+                    .to_vec();
+                for j in 0..n {
+                    let tol = |x: f64| 1e-10 * (1.0 + x.abs());
+                    assert!((pd.c[j] - c[j]).abs() <= tol(c[j]), "{name} c {j}");
+                    assert!((pd.a[j] - (a[j] - c[j])).abs() <= tol(a[j]), "{name} a {j}");
+                    assert!((pd.b[j] - (b[j] - c[j])).abs() <= tol(b[j]), "{name} b {j}");
+                }
+                let jac = crate::jacobian(&m, &mut data, &q).unwrap();
+                let v = jac.fixed_rows::<3>(0) * nalgebra::DVector::from_column_slice(&d1);
+                let tv = pd.tool_velocity;
+                let speed = (tv[0] * tv[0] + tv[1] * tv[1] + tv[2] * tv[2]).sqrt();
+                assert!(
+                    (speed - v.norm()).abs() <= 1e-10 * (1.0 + v.norm()),
+                    "{name}"
+                );
+            }
+        }
+    }
+
+    /// On random cubic paths: the jets over a box hold the values and the derivatives (by
+    /// point jets, themselves checked against finite differences) of `a`, `b`, `c` and the
+    /// squared tool speed at random points of the box, and are tight on small boxes.
+    #[test]
+    fn jets_enclose_the_path_dynamics_and_its_derivatives() {
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        for name in ["puma560", "ur5e"] {
+            let m = crate::builtin(name).unwrap();
+            let n = m.dof();
+            let mut pj = PathDynamics::<Jet>::new(&m);
+            let mut pp = PathDynamics::<Jet>::new(&m);
+            let mut pf = PathDynamics::<f64>::new(&m);
+            let speed2 = |p: &PathDynamics<Jet>| -> Jet {
+                let v = p.tool_velocity;
+                v[0].sqr() + v[1].sqr() + v[2].sqr()
+            };
+            let (mut worst_fd, mut widest) = (0.0f64, 0.0f64);
+            for case in 0..60 {
+                let cs: Vec<Vec<f64>> = (0..n)
+                    .map(|_| (0..4).map(|_| rng.random_range(-2.0..2.0)).collect())
+                    .collect();
+                let lo = rng.random_range(0.0..0.8);
+                let w = if case % 2 == 0 { 0.2 } else { 1e-3 };
+                let bx = Iv { lo, hi: lo + w };
+                let [q, d1, d2] = path_jets(&cs, bx);
+                pj.eval(&m, &q, &d1, &d2);
+                let box_out: Vec<[Jet; 3]> = (0..n).map(|j| [pj.a[j], pj.b[j], pj.c[j]]).collect();
+                let box_w = speed2(&pj);
+                for _ in 0..20 {
+                    let s = rng.random_range(bx.lo..=bx.hi);
+                    let [q, d1, d2] = path_jets(&cs, Iv::point(s));
+                    pp.eval(&m, &q, &d1, &d2);
+                    let pw = speed2(&pp);
+                    for j in 0..n {
+                        for (k, x) in [pp.a[j], pp.b[j], pp.c[j]].iter().enumerate() {
+                            let e = box_out[j][k].padded(1e-12);
+                            assert!(
+                                e.v().contains(x.v().lo)
+                                    && e.d().contains(x.d().lo)
+                                    && e.dd().contains(x.dd().lo),
+                                "{name} case {case} joint {j} term {k}: {x:?} outside {e:?}"
+                            );
+                        }
+                    }
+                    let e = box_w.padded(1e-12);
+                    assert!(
+                        e.v().contains(pw.v().lo)
+                            && e.d().contains(pw.d().lo)
+                            && e.dd().contains(pw.dd().lo)
+                    );
+                    // The point jet's derivatives against central differences of the f64 sweep.
+                    let h = 1e-4;
+                    let mut at = |s: f64| -> Vec<f64> {
+                        let ev = |c: &Vec<f64>, k: usize| {
+                            let mut p = c.clone();
+                            for _ in 0..k {
+                                p = deriv(&p);
+                            }
+                            eval(&p, s)
+                        };
+                        let q: Vec<f64> = cs.iter().map(|c| ev(c, 0)).collect();
+                        let d1: Vec<f64> = cs.iter().map(|c| ev(c, 1)).collect();
+                        let d2: Vec<f64> = cs.iter().map(|c| ev(c, 2)).collect();
+                        pf.eval(&m, &q, &d1, &d2);
+                        let mut v: Vec<f64> = pf.a.clone();
+                        v.extend(&pf.b);
+                        v.extend(&pf.c);
+                        v
+                    };
+                    let (fm, f0, fp) = (at(s - h), at(s), at(s + h));
+                    for j in 0..n {
+                        for (k, x) in [pp.a[j], pp.b[j], pp.c[j]].iter().enumerate() {
+                            let i = k * n + j;
+                            let d = (fp[i] - fm[i]) / (2.0 * h);
+                            let dd = (fp[i] - 2.0 * f0[i] + fm[i]) / (h * h);
+                            let scale = 1.0 + f0[i].abs() + x.d().lo.abs() + x.dd().lo.abs();
+                            worst_fd = worst_fd
+                                .max((d - x.d().lo).abs() / scale)
+                                .max((dd - x.dd().lo).abs() / scale);
+                        }
+                    }
+                }
+                if w < 0.01 {
+                    for j in 0..n {
+                        let big = box_out[j].iter().fold(1.0f64, |m, x| m.max(x.dd().mag()));
+                        for x in &box_out[j] {
+                            widest = widest.max(x.dd().width() / big);
+                        }
+                    }
+                }
+            }
+            assert!(
+                worst_fd < 1e-4,
+                "{name}: finite differences off by {worst_fd:e}"
+            );
+            // On boxes of 1e-3 (the joints move by up to 0.02 rad) the second derivatives are
+            // enclosed to within a few times the size of the largest of them (or of 1).
+            eprintln!("{name}: finite differences {worst_fd:.1e}, widest {widest:.3}");
+            assert!(widest < 3.0, "{name}: relative width {widest}");
         }
     }
 }

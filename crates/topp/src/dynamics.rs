@@ -22,7 +22,7 @@
 
 use crate::error::{Error, Result};
 use soave_robot::nalgebra::{Matrix6xX, Vector3};
-use soave_robot::{jacobian_into, rnea_with, Data, JointKind, Model, Terms, Transform};
+use soave_robot::{jacobian_into, Data, JointKind, Model, Terms, Transform};
 
 /// Torque limits of a robot model along the path: `lower_j ≤ τ_j ≤ upper_j` with `τ` from the
 /// model's inverse dynamics (gravity, armature, and friction when asked).
@@ -154,8 +154,6 @@ pub(crate) struct Work {
     poses: Vec<Transform>,
     /// Per joint and pass (gravity, `a`, `b`): the body force (moment, force).
     force: Vec<[(Vector3<f64>, Vector3<f64>); 3]>,
-    qd: Vec<f64>,
-    qdd: Vec<f64>,
     jac: Matrix6xX<f64>,
 }
 
@@ -166,8 +164,6 @@ impl Work {
             data: model.data(),
             poses: vec![Transform::identity(); n],
             force: vec![[(Vector3::zeros(), Vector3::zeros()); 3]; n],
-            qd: vec![0.0; n],
-            qdd: vec![0.0; n],
             jac: Matrix6xX::zeros(n),
         }
     }
@@ -276,28 +272,6 @@ pub(crate) fn decompose_fused(
     }
 }
 
-/// The exact torques at `(q, q' ṡ, q' u + q'' ṡ²)` into `out` (every term the limit has).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn torque_at(
-    t: &Torque,
-    w: &mut Work,
-    q: &[f64],
-    d1: &[f64],
-    d2: &[f64],
-    sd: f64,
-    u: f64,
-    out: &mut [f64],
-) {
-    for j in 0..q.len() {
-        w.qd[j] = d1[j] * sd;
-        w.qdd[j] = d1[j] * u + d2[j] * sd * sd;
-    }
-    match rnea_with(&t.model, &mut w.data, q, &w.qd, &w.qdd, t.terms()) {
-        Ok(tau) => out.copy_from_slice(tau),
-        Err(_) => out.fill(f64::NAN),
-    }
-}
-
 /// `|J_v(q) q'|`: the tool-point speed per unit of path velocity.
 pub(crate) fn tcp_gain(model: &Model, w: &mut Work, q: &[f64], d1: &[f64]) -> f64 {
     if jacobian_into(model, &mut w.data, q, &mut w.jac).is_err() {
@@ -315,6 +289,7 @@ pub(crate) fn tcp_gain(model: &Model, w: &mut Work, q: &[f64], d1: &[f64]) -> f6
 #[cfg(test)]
 mod tests {
     use super::*;
+    use soave_robot::rnea_with;
 
     /// The torque decomposition by three calls of soave-robot's RNEA (the reference).
     #[allow(clippy::too_many_arguments)]

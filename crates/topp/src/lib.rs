@@ -25,11 +25,15 @@
 //!
 //! The certificate: on each interval the joint acceleration `q' u + q'' x(s)` and the joint
 //! velocity `q' √x(s)` are exact functions of `s` whose extremes (roots of their derivatives,
-//! and the ends) are compared with the limits. The torque and the tool speed are evaluated by
-//! the model itself at the ends and at three interior points of each interval that comes
-//! within 80 % of a limit, with a bound on the curvature between the samples. An interval that
-//! exceeds a limit has its limits tightened by the excess, and the passes run again until every
-//! interval holds. A result is returned only when it holds.
+//! and the ends) are compared with the limits. The torque and the tool speed are bounded
+//! rigorously between the grid points (module `bound`): their exact values at the ends, plus
+//! `Δ²/8` times an enclosure of their second derivative along the interval (interval Taylor
+//! jets of the Newton–Euler recursion over boxes of `s`, computed once per path and refined
+//! where an interval near a limit needs it), with the viscous and Coulomb friction bounded
+//! apart. An interval that exceeds a limit has its limits tightened by the excess, and the
+//! passes run again until every interval holds; the velocity caps and the acceleration limits
+//! are narrowed beforehand where the excess between grid points is known to be small, so that
+//! the first solution mostly holds. A result is returned only when it holds.
 //!
 //! # References
 //! H. Pham, Q.-C. Pham, "A New Approach to Time-Optimal Path Parameterization Based on
@@ -38,6 +42,7 @@
 // The passes index several parallel per-joint arrays with one index, as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
+mod bound;
 pub mod dynamics;
 pub mod error;
 pub mod jerk;
@@ -58,12 +63,6 @@ const CERT_TOL: f64 = 1e-12;
 const BIG: f64 = 1e100;
 /// How many rounds of certification (split or tighten, then solve again) at most.
 const MAX_ROUNDS: usize = 60;
-/// Intervals whose torque (tool speed) stays below this fraction of the limit at both ends,
-/// and changes by less than `SAMPLE_STEP` of it across, are not sampled inside.
-const SAMPLE_BELOW: f64 = 0.8;
-const SAMPLE_STEP: f64 = 0.1;
-/// Samples of the model per interval for its certificate, the ends included.
-const SAMPLES: usize = 3;
 
 /// Per-joint velocity and acceleration limits; the lower ones are negative (asymmetric limits
 /// allowed), an infinite limit is no limit. Torque limits and a tool-speed limit are optional.
@@ -632,7 +631,7 @@ impl Parameterization {
     }
 
     /// The lowest and highest torque per joint over the motion (with torque limits only): the
-    /// certificate's bounds (samples and the curvature between them).
+    /// certificate's bounds, which hold between the grid points as well as at them.
     #[must_use]
     pub fn torque_range(&self) -> Option<(&[f64], &[f64])> {
         self.torque_peak
@@ -640,7 +639,8 @@ impl Parameterization {
             .map(|(a, b)| (a.as_slice(), b.as_slice()))
     }
 
-    /// The highest tool-point speed over the motion (with a tool-speed limit only).
+    /// The highest tool-point speed over the motion (with a tool-speed limit only): the
+    /// certificate's bound, between the grid points too.
     #[must_use]
     pub fn tcp_speed_peak(&self) -> Option<f64> {
         self.tcp_peak
@@ -709,6 +709,9 @@ struct Pre {
     /// Per end: the cap on `x` by the velocity and tool-speed limits (unscaled), and its limit.
     cap: Vec<f64>,
     cap_tag: Vec<Option<Constraint>>,
+    /// Per interval and joint: how much its acceleration limits are narrowed so that the
+    /// acceleration between the grid points stays within them (`bound::acceleration_margin`).
+    amargin: Vec<f64>,
 }
 
 impl Pre {
@@ -717,7 +720,7 @@ impl Pre {
     }
 }
 
-fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
+pub(crate) fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
     let n = path.dof();
     let m = s.len() - 1;
     let order = path.order();
@@ -738,6 +741,7 @@ fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
         gravity: None,
         cap: Vec::new(),
         cap_tag: Vec::new(),
+        amargin: Vec::new(),
         s,
     };
     let mut q = vec![0.0; 2 * m * n];
@@ -829,27 +833,31 @@ fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
     }
     pre.cap = vec![f64::INFINITY; 2 * m];
     pre.cap_tag = vec![None; 2 * m];
-    for e in 0..2 * m {
-        for j in 0..n {
-            let d1 = pre.d1[e * n + j];
-            if d1 != 0.0 {
-                let upper = d1 > 0.0;
-                let v = if upper {
-                    lim.velocity_upper[j]
-                } else {
-                    -lim.velocity_lower[j]
-                };
-                let c = (v / d1).powi(2);
-                if c < pre.cap[e] {
-                    pre.cap[e] = c;
-                    pre.cap_tag[e] = Some(Constraint {
-                        kind: Kind::Velocity,
-                        joint: j,
-                        upper,
-                    });
-                }
+    // The velocity caps hold between the grid points too (bound::velocity_caps), so that the
+    // certificate of the joint velocities passes without another round.
+    let mut buf = CertBuf::default();
+    for i in 0..m {
+        for (k, (c, j)) in bound::velocity_caps(&pre, lim, i, &mut buf)
+            .into_iter()
+            .enumerate()
+        {
+            let e = 2 * i + k;
+            if let Some(j) = j {
+                pre.cap[e] = c;
+                pre.cap_tag[e] = Some(Constraint {
+                    kind: Kind::Velocity,
+                    joint: j,
+                    upper: pre.d1[e * n + j] > 0.0,
+                });
             }
         }
+    }
+    let mut am = vec![0.0; m * n];
+    for (i, row) in am.chunks_mut(n).enumerate() {
+        bound::acceleration_margin(&pre, lim, i, row);
+    }
+    pre.amargin = am;
+    for e in 0..2 * m {
         if let Some(t) = &lim.tcp_speed {
             let g = pre.gain[e];
             if g > 0.0 {
@@ -926,9 +934,10 @@ fn emit(
         sink(au + 2.0 * dl * k as f64 * by, by, lo, hi, tags);
     };
     for j in 0..n {
+        let am = pre.amargin[i * n + j];
         let (hi, lo) = (
-            lim.acceleration_upper[j] * sc,
-            lim.acceleration_lower[j] * sc,
+            (lim.acceleration_upper[j] - am) * sc,
+            (lim.acceleration_lower[j] + am) * sc,
         );
         let tags = [
             Some(Constraint::new(Kind::Acceleration, j, false)),
@@ -1507,130 +1516,6 @@ fn cubic_extremes(p: [f64; 4], dl: f64, x0: f64, u: f64) -> [f64; 4] {
     [vmin, vmax, amin, amax]
 }
 
-/// Samples of a model quantity at the ends and inside an interval, and their bounds.
-struct Sampled {
-    q: Vec<f64>,
-    d1: Vec<f64>,
-    d2: Vec<f64>,
-    tau: Vec<f64>,
-    /// `vals[j * S + k]`: joint `j` at σ = k Δ / (S - 1), `S = SAMPLES`.
-    vals: Vec<f64>,
-}
-
-impl Sampled {
-    fn new(n: usize) -> Self {
-        Self {
-            q: vec![0.0; n],
-            d1: vec![0.0; n],
-            d2: vec![0.0; n],
-            tau: vec![0.0; n],
-            vals: vec![0.0; SAMPLES * n],
-        }
-    }
-}
-
-/// Lowest and highest value of `SAMPLES` equally spaced samples, widened by the largest second
-/// difference over 4 (a function with that curvature deviates from its samples by an eighth of
-/// it; twice that for safety).
-fn bounds(v: &[f64]) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut d = 0.0f64;
-    for k in 0..SAMPLES {
-        lo = lo.min(v[k]);
-        hi = hi.max(v[k]);
-        if (1..SAMPLES - 1).contains(&k) {
-            d = d.max((v[k - 1] - 2.0 * v[k] + v[k + 1]).abs());
-        }
-    }
-    (lo - 0.25 * d, hi + 0.25 * d)
-}
-
-/// The torque at the end `e` of an interval from the decomposition, without the Coulomb term
-/// (exact).
-fn torque_end(pre: &Pre, e: usize, j: usize, u: f64, y: f64) -> f64 {
-    let i = e * pre.n + j;
-    let y = y.max(0.0);
-    pre.ta[i] * u + pre.tb[i] * y + pre.tc[i] + pre.tv[i] * y.sqrt()
-}
-
-/// Certifies the torques on interval `i`: the worst ratio to the limits (≤ 1 holds) and the
-/// bounds per joint into `lo`/`hi`. The continuous part (all but Coulomb friction) is sampled;
-/// the Coulomb term, which jumps where `q̇_j` changes sign and is zero at rest, enters by the
-/// values it takes on the interval: the largest for the upper bound, the smallest for the lower.
-#[allow(clippy::too_many_arguments)]
-fn certify_torque(
-    path: &JointPath,
-    pre: &Pre,
-    t: &Torque,
-    w: &mut Work,
-    sm: &mut Sampled,
-    i: usize,
-    x0: f64,
-    u: f64,
-    lo: &mut [f64],
-    hi: &mut [f64],
-) -> f64 {
-    let n = pre.n;
-    let dl = pre.s[i + 1] - pre.s[i];
-    let x1 = x0 + 2.0 * dl * u;
-    let mut inside = false;
-    for j in 0..n {
-        let (a, b) = (
-            torque_end(pre, 2 * i, j, u, x0),
-            torque_end(pre, 2 * i + 1, j, u, x1),
-        );
-        sm.vals[j * SAMPLES] = a;
-        sm.vals[j * SAMPLES + SAMPLES - 1] = b;
-        let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
-        let ratio = |v: f64| ((v + fu) / t.upper[j]).max((v + fl) / t.lower[j]);
-        let span = t.upper[j].min(-t.lower[j]);
-        if ratio(a).max(ratio(b)) > SAMPLE_BELOW || (a - b).abs() > SAMPLE_STEP * span {
-            inside = true;
-        }
-    }
-    if inside {
-        for k in 1..SAMPLES - 1 {
-            let sig = dl * k as f64 / (SAMPLES - 1) as f64;
-            path.eval_in_piece(
-                pre.piece[i],
-                pre.s[i] + sig,
-                &mut sm.q,
-                &mut sm.d1,
-                &mut sm.d2,
-            );
-            let sd = (x0 + 2.0 * u * sig).max(0.0).sqrt();
-            dynamics::torque_at(t, w, &sm.q, &sm.d1, &sm.d2, sd, u, &mut sm.tau);
-            for j in 0..n {
-                let qd = sm.d1[j] * sd;
-                let coul = if t.friction {
-                    t.model.joints()[j].friction.coulomb(qd)
-                } else {
-                    0.0
-                };
-                sm.vals[j * SAMPLES + k] = sm.tau[j] - coul;
-            }
-        }
-    }
-    let mut worst = 0.0f64;
-    for j in 0..n {
-        let v = &sm.vals[j * SAMPLES..(j + 1) * SAMPLES];
-        let (l, h) = if inside {
-            bounds(v)
-        } else {
-            let last = v[SAMPLES - 1];
-            (v[0].min(last), v[0].max(last))
-        };
-        let (l, h) = (l + pre.tfl[i * n + j], h + pre.tfu[i * n + j]);
-        lo[j] = lo[j].min(l);
-        hi[j] = hi[j].max(h);
-        worst = worst.max(h / t.upper[j]).max(l / t.lower[j]);
-        if !(l.is_finite() && h.is_finite()) {
-            worst = f64::INFINITY;
-        }
-    }
-    worst
-}
-
 /// Whether `q'_j` takes positive (negative) values on interval `i` (its extremes, exactly).
 fn signs_on(pre: &Pre, i: usize, j: usize, roots: &mut Vec<f64>) -> (bool, bool) {
     let o = pre.order;
@@ -1670,54 +1555,6 @@ fn coulomb_envelope(t: &Torque, j: usize, pos: bool, neg: bool) -> (f64, f64) {
     (
         vals.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)),
         vals.iter().fold(f64::INFINITY, |m, v| m.min(*v)),
-    )
-}
-
-/// Certifies the tool speed on interval `i`: the ratio to the limit and the bound.
-#[allow(clippy::too_many_arguments)]
-fn certify_tcp(
-    path: &JointPath,
-    pre: &Pre,
-    t: &TcpSpeed,
-    w: &mut Work,
-    sm: &mut Sampled,
-    i: usize,
-    x0: f64,
-    u: f64,
-) -> (f64, f64) {
-    let dl = pre.s[i + 1] - pre.s[i];
-    let x1 = (x0 + 2.0 * dl * u).max(0.0);
-    let (a, b) = (
-        pre.gain[2 * i] * x0.max(0.0).sqrt(),
-        pre.gain[2 * i + 1] * x1.sqrt(),
-    );
-    sm.vals[0] = a;
-    sm.vals[SAMPLES - 1] = b;
-    let (l, h) = if a.max(b) > SAMPLE_BELOW * t.speed || (a - b).abs() > SAMPLE_STEP * t.speed {
-        for k in 1..SAMPLES - 1 {
-            let sig = dl * k as f64 / (SAMPLES - 1) as f64;
-            path.eval_in_piece(
-                pre.piece[i],
-                pre.s[i] + sig,
-                &mut sm.q,
-                &mut sm.d1,
-                &mut sm.d2,
-            );
-            let sd = (x0 + 2.0 * u * sig).max(0.0).sqrt();
-            sm.vals[k] = dynamics::tcp_gain(&t.model, w, &sm.q, &sm.d1) * sd;
-        }
-        bounds(&sm.vals[..SAMPLES])
-    } else {
-        (a.min(b), a.max(b))
-    };
-    let _ = l;
-    (
-        if h.is_finite() {
-            h / t.speed
-        } else {
-            f64::INFINITY
-        },
-        h,
     )
 }
 
@@ -1786,9 +1623,21 @@ pub fn parameterize(
         let first = solve(&pre, limits, &sc, &[], xs, xe, &mut h, &mut rows)?;
         y0 = tangent_points(&first.x);
     }
-    let mut tw = limits.torque.as_ref().map(|t| Work::new(&t.model));
-    let mut cw = limits.tcp_speed.as_ref().map(|t| Work::new(&t.model));
-    let mut sm = Sampled::new(n);
+    // The enclosures between grid points (one set where both limits use the same model).
+    let same =
+        matches!((&limits.torque, &limits.tcp_speed), (Some(a), Some(b)) if a.model == b.model);
+    let mut tw = limits
+        .torque
+        .as_ref()
+        .map(|t| bound::Enclosures::new(&pre, &t.model, true, same));
+    let mut cw = if same {
+        None
+    } else {
+        limits
+            .tcp_speed
+            .as_ref()
+            .map(|t| bound::Enclosures::new(&pre, &t.model, false, true))
+    };
     let mut cb = CertBuf::default();
     // Per interval and joint: |q̇|, |q̈| maxima, torque bounds; per interval the tool speed.
     let mut vpk = vec![0.0f64; m * n];
@@ -1830,24 +1679,13 @@ pub fn parameterize(
                 let r = (i * n..(i + 1) * n, i * n..(i + 1) * n);
                 tlo[r.0.clone()].fill(f64::INFINITY);
                 thi[r.1.clone()].fill(f64::NEG_INFINITY);
-                let r = certify_torque(
-                    path,
-                    &pre,
-                    t,
-                    w,
-                    &mut sm,
-                    i,
-                    x0,
-                    u,
-                    &mut tlo[r.0],
-                    &mut thi[r.1],
-                );
+                let r = bound::certify_torque(&pre, t, w, i, x0, u, &mut tlo[r.0], &mut thi[r.1]);
                 if r > 1.0 + CERT_TOL {
                     worst = worst.max(r);
                 }
             }
-            if let (Some(t), Some(w)) = (&limits.tcp_speed, cw.as_mut()) {
-                let (r, pk) = certify_tcp(path, &pre, t, w, &mut sm, i, x0, u);
+            if let (Some(t), Some(w)) = (&limits.tcp_speed, cw.as_mut().or(tw.as_mut())) {
+                let (r, pk) = bound::certify_tcp(&pre, t, w, i, x0, u);
                 cpk[i] = pk;
                 if r > 1.0 + CERT_TOL {
                     worst = worst.max(r);
