@@ -482,7 +482,11 @@ class Program:
         """The current tool's TCP where the program stands, in the current user frame (4 x 4)."""
     def move_to(self, pose: PoseLike, *, path: str = "joint", **options: Any) -> int:
         """Move to a pose in the user frame: path='joint' (nearest IK solution; joint_to's
-        options) or path='linear' (linear_to's options); fly / fly_distance for either."""
+        options) or path='linear' (linear_to's options); fly / fly_distance for either.
+        time_optimal=True (here and in the relative moves) times the move by TOPP and stops at
+        the target: a joint move along its straight joint line under the arm's velocity
+        limits x speed, acceleration limits x min(acceleration, deceleration) and effort
+        limits; a linear move as linear_to(time_optimal=True) (path_tolerance too)."""
     def translate(
         self, by: ArrayLike, frame: str = "base", *, path: str = "joint", **options: Any
     ) -> int:
@@ -501,6 +505,22 @@ class Program:
         """Move to `pose` (user frame) backed off by `distance` [m] along its tool z."""
     def away(self, distance: float, *, path: str = "joint", **options: Any) -> int:
         """Backs the TCP off by `distance` [m] along the current tool z."""
+    def time_optimal_chain(
+        self,
+        moves: list[dict[str, Any]],
+        *,
+        path_tolerance: float = 1e-5,
+        corners: str = "cubic",
+    ) -> dict[str, Any]:
+        """A blended sequence timed by TOPP as one move: each dict a joint move {'q': joints}
+        or a linear move {'pose': pose, linear_speed, linear_acceleration, angular_speed,
+        angular_acceleration, (law, max_jerk, orientation, config)} or with 'via' a circular
+        one (user frame); each but the last with 'fly' [% of half the shorter adjoining move]
+        or 'fly_distance' [m, the TCP within it of the via point]; the corners rounded in joint
+        space ('cubic': fastest, 'quintic': continuous in q''), one TOPP at rest at the ends
+        under the arm's joint, effort and the lowest linear_speed's TCP limits. Returns index,
+        duration, tcp_speed, moves [{kind, start, end, path_start, path_end, fit_deviation}],
+        corners [{from, radius, start, end, joint_deviation, tcp_deviation, tcp_max_distance}]."""
     def dwell(self, seconds: float) -> int: ...
     def plan(self) -> Motion: ...
 

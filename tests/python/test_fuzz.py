@@ -1019,6 +1019,12 @@ FUZZ["Program.set_frames"] = (frames_args(), lambda d: call("Program.set_frames"
 def relative_args(draw, kind):
     prog = draw(program())
     d = {"_self": prog, "path": draw(PATH_KIND), "fly": draw(MOVE_OPTIONS["fly"])}
+    d["time_optimal"] = draw(optional(st.one_of(st.booleans(), TEXT)))
+    if draw(st.booleans()):
+        d["path_tolerance"] = draw(CARTESIAN_OPTIONS["path_tolerance"])
+    if d["path"] == "linear" and draw(st.booleans()):
+        for k in ("linear_speed", "linear_acceleration", "angular_speed", "angular_acceleration"):
+            d[k] = draw(CARTESIAN_OPTIONS[k])
     if kind in ("move_to", "near"):
         d["pose"] = draw(near_here(prog))
     if kind in ("near", "away"):
@@ -1052,6 +1058,44 @@ FUZZ["Program.translate"] = (
 FUZZ["Program.rotate"] = (
     relative_args("rotate"),
     lambda d: call("Program.rotate", d["_self"].rotate, d["axis"], d["angle"], **kw(d, "axis", "angle")),
+)
+
+
+@st.composite
+def chain_args(draw):
+    """A list of 1..4 move dicts for Program.time_optimal_chain: joint moves ('q') and linear or
+    circular ones ('pose', 'via') near where the program stands, fly endings, bad keys."""
+    prog = draw(program())
+    r = robot_of(prog)
+    moves = []
+    for _ in range(draw(st.integers(0, 4))):
+        kind = draw(st.sampled_from(["joint", "linear", "circular", "junk"]))
+        if kind == "joint":
+            m = {"q": draw(st.one_of(array_of((r.dof,), st.floats(-1, 1)), vector(0, 8)))}
+        elif kind == "junk":
+            m = draw(st.one_of(st.just({}), st.just({"speed": 50}), TEXT, st.just(None)))
+        else:
+            m = {"pose": draw(near_here(prog))}
+            if kind == "circular":
+                m["via"] = draw(st.one_of(st.just(np.asarray(r.fk(prog.current))[:3, 3] + 0.03), V3))
+            for k in ("linear_speed", "linear_acceleration", "angular_speed", "angular_acceleration"):
+                m[k] = draw(CARTESIAN_OPTIONS[k])
+        if isinstance(m, dict):
+            m["fly"] = draw(MOVE_OPTIONS["fly"])
+            if draw(st.booleans()):
+                m["fly_distance"] = draw(MOVE_OPTIONS["fly_distance"])
+        moves.append(m)
+    return {
+        "_self": prog,
+        "moves": draw(st.one_of(st.just(moves), TEXT)),
+        "path_tolerance": draw(optional(CARTESIAN_OPTIONS["path_tolerance"])),
+        "corners": draw(optional(st.one_of(st.sampled_from(["cubic", "quintic"]), TEXT))),
+    }
+
+
+FUZZ["Program.time_optimal_chain"] = (
+    chain_args(),
+    lambda d: call("Program.time_optimal_chain", d["_self"].time_optimal_chain, d["moves"], **kw(d, "moves")),
 )
 
 

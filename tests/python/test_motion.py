@@ -610,3 +610,156 @@ def test_time_optimal_cartesian_moves_refuse_a_fly_and_a_bad_tolerance():
     assert len(p) == 0
     assert p.linear_to(target, time_optimal=True, **lim) == 0
     assert p.plan().moves()[0]["kind"] == "time-optimal"
+
+
+@needs(pin, reason="pinocchio is the oracle")
+def test_time_optimal_chain_checked_by_pinocchio():
+    # Program.time_optimal_chain: a joint move, a line and an arc that blend into each other and
+    # a joint move that stops, timed by one TOPP. Sampled at 1 kHz: the joints within their
+    # velocity and acceleration limits, pinocchio's RNEA within the effort limits, its TCP speed
+    # on the Cartesian moves within linear_speed (the chain keeps it throughout), q and qd
+    # continuous; each fly_distance corner keeps the TCP within its distance of the via point;
+    # faster than the same moves blended uniformly.
+    urdf = ARM6M.replace("EFFORT1", "100")
+    robot = soave.Robot.from_urdf(urdf)
+    model = pin.buildModelFromXML(urdf)
+    data = model.createData()
+    fid = model.getFrameId("tool")
+    lim = dict(linear_speed=0.5, linear_acceleration=1.0, angular_speed=3.0, angular_acceleration=10.0)
+    q0 = np.array([0.3, 0.5, 0.9, 0.4, 0.6, 0.2])
+    q1 = np.array([0.0, 0.4, 1.1, 0.2, 0.5, 0.0])
+    a = robot.fk(q1)
+    a[:3, 3] += [-0.12, 0.1, -0.05]
+    b = a.copy()
+    b[:3, 3] += [0.1, 0.1, 0.05]
+    via = 0.5 * (a[:3, 3] + b[:3, 3]) + [0.03, -0.03, 0.02]
+    c = b.copy()
+    c[:3, 3] += [0.0, -0.05, 0.08]
+    moves = [
+        dict(q=q1, fly=60),
+        dict(pose=a, fly_distance=0.02, **lim),
+        dict(via=via, pose=c, fly_distance=0.01, **lim),
+        dict(q=q0),
+    ]
+    p = soave.Program(robot, q0, period=0.001)
+    rep = p.time_optimal_chain(moves)
+    assert rep["index"] == 0 and len(p) == 1
+    assert [m["kind"] for m in rep["moves"]] == ["joint", "linear", "circular", "joint"]
+    assert rep["tcp_speed"] == 0.5
+    assert all(m["fit_deviation"] <= 1e-5 for m in rep["moves"][1:3])
+    corners = rep["corners"]
+    assert [k["from"] for k in corners] == [0, 1, 2]
+    assert corners[1]["tcp_max_distance"] <= 0.02 * (1 + 1e-9)
+    assert corners[2]["tcp_max_distance"] <= 0.01 * (1 + 1e-9)
+    m = p.plan()
+    assert m.slowed() == []
+    assert abs(m.duration - rep["duration"]) < 1e-9
+    s = m.sample(0.001)
+    v = np.asarray(robot.limits["velocity"])
+    amax = v / 1.0  # the URDF gives no acceleration limits: the velocity limit per second
+    effort = np.asarray(robot.limits["effort"])
+    assert np.all(np.abs(s["qd"]) <= v * (1 + 1e-9))
+    assert np.all(np.abs(s["qdd"]) <= amax * (1 + 1e-9))
+    assert np.max(np.abs(np.diff(s["q"], axis=0))) <= np.max(v) * 1e-3 * (1 + 1e-9)
+    assert np.max(np.abs(np.diff(s["qd"], axis=0))) <= np.max(amax) * 1e-3 * (1 + 1e-6)
+    t_cart = (rep["moves"][1]["start"], rep["moves"][2]["end"])
+    worst_tau = worst_tcp = 0.0
+    for k in range(len(s["t"])):
+        q, qd, qdd = s["q"][k], s["qd"][k], s["qdd"][k]
+        tau = pin.rnea(model, data, q, qd, qdd)
+        worst_tau = max(worst_tau, float(np.max(np.abs(tau) / effort)))
+        pin.forwardKinematics(model, data, q, qd)
+        pin.updateFramePlacements(model, data)
+        w = pin.getFrameVelocity(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear
+        if t_cart[0] <= s["t"][k] <= t_cart[1]:
+            worst_tcp = max(worst_tcp, float(np.linalg.norm(w)))
+    assert worst_tau <= 1 + 1e-9 and worst_tcp <= 0.5 * (1 + 1e-9), (worst_tau, worst_tcp)
+    # the same moves blended uniformly
+    u = soave.Program(robot, q0, period=0.001)
+    u.joint_to(q1, fly=60)
+    u.linear_to(a, fly_distance=0.02, **lim)
+    u.circular_to(via, c, fly_distance=0.01, **lim)
+    u.joint_to(q0)
+    t_uniform = u.plan().duration
+    print(f"chain {m.duration:.4f} s, uniform blended {t_uniform:.4f} s, torque use {worst_tau:.3f}, tcp {worst_tcp:.4f}")
+    assert m.duration < t_uniform
+    # the quintic corners: continuous in q'' too, slower
+    p2 = soave.Program(robot, q0, period=0.001)
+    rep2 = p2.time_optimal_chain(moves, corners="quintic")
+    assert rep2["duration"] > rep["duration"]
+
+
+def test_time_optimal_chain_refuses_bad_moves_naming_them():
+    robot = soave.Robot.builtin("ur5e")
+    q0 = np.array([0.0, -1.2, 1.0, -1.4, 1.2, 0.0])
+    q1 = np.array([0.7, -0.8, 0.6, -1.0, 0.9, 0.4])
+    q2 = np.array([1.2, -1.3, 1.3, -1.6, 1.3, 0.9])
+    p = soave.Program(robot, q0)
+    with pytest.raises(soave.InvalidInputError, match="invalid moves: must be a list"):
+        p.time_optimal_chain("q1")
+    with pytest.raises(soave.InvalidInputError, match=r'invalid moves\[1\] key "speed"'):
+        p.time_optimal_chain([dict(q=q1, fly=50), dict(q=q2, speed=50)])
+    with pytest.raises(soave.InvalidInputError, match=r"invalid moves\[0\]: needs 'q'"):
+        p.time_optimal_chain([dict(fly=50), dict(q=q2)])
+    with pytest.raises(soave.InvalidInputError, match='invalid corners = "round"'):
+        p.time_optimal_chain([dict(q=q1, fly=50), dict(q=q2)], corners="round")
+    with pytest.raises(soave.InfeasibleError, match=r"^move 1: the last move of a time-optimal chain must stop"):
+        p.time_optimal_chain([dict(q=q1, fly=50), dict(q=q2, fly=50)])
+    with pytest.raises(soave.InfeasibleError, match=r"^move 0: every move of a time-optimal chain but the last must blend"):
+        p.time_optimal_chain([dict(q=q1), dict(q=q2)])
+    assert len(p) == 0
+    rep = p.time_optimal_chain([dict(q=q1, fly=50), dict(q=q2)])
+    assert rep["index"] == 0 and rep["tcp_speed"] is None
+    assert rep["corners"][0]["joint_deviation"] > 0.0
+
+
+@needs(pin, reason="pinocchio is the oracle")
+def test_move_to_and_relative_moves_time_optimal():
+    # time_optimal=True on move_to (joint and linear paths) and on translate, rotate, near and
+    # away: each stops at the same target as without it (pinocchio's FK of the end joints),
+    # within the joint limits on 1 kHz samples; a linear move in less time, a joint move (the
+    # trapezoid is already time-optimal on its line under box limits) within 0.2 % of it.
+    urdf = ARM6M.replace("EFFORT1", "100")
+    robot = soave.Robot.from_urdf(urdf)
+    model = pin.buildModelFromXML(urdf)
+    data = model.createData()
+    fid = model.getFrameId("tool")
+    lim = dict(linear_speed=0.5, linear_acceleration=1.0, angular_speed=3.0, angular_acceleration=10.0)
+    q0 = np.array([0.3, 0.5, 0.9, 0.4, 0.6, 0.2])
+    target = robot.fk(q0)
+    target[:3, 3] += [-0.1, 0.1, -0.05]
+    calls = [
+        lambda p, **k: p.move_to(target, **k),
+        lambda p, **k: p.move_to(target, path="linear", **lim, **k),
+        lambda p, **k: p.translate([0.05, -0.08, 0.04], "tool", path="linear", **lim, **k),
+        lambda p, **k: p.rotate([0, 0, 1], 0.4, "tool", **k),
+        lambda p, **k: p.near(target, 0.05, path="linear", **lim, **k),
+        lambda p, **k: p.away(0.06, **k),
+    ]
+    v = np.asarray(robot.limits["velocity"])
+    for i, call in enumerate(calls):
+        ends, durations = [], []
+        for topp in (False, True):
+            p = soave.Program(robot, q0, period=0.001)
+            assert call(p, time_optimal=topp) == 0
+            m = p.plan()
+            assert m.moves()[0]["kind"] == ("time-optimal" if topp else m.moves()[0]["kind"])
+            s = m.sample(0.001)
+            assert np.all(np.abs(s["qd"]) <= v * (1 + 1e-9))
+            q_end = s["q"][-1]
+            pin.framesForwardKinematics(model, data, q_end)
+            ends.append(np.array(data.oMf[fid].homogeneous))
+            durations.append(m.duration)
+        assert np.max(np.abs(ends[1] - ends[0])) < 1e-6, (i, ends)
+        if i in (0, 3, 5):
+            # a joint move under box limits: TOPP's straight line is the trapezoid, to its grid
+            assert abs(durations[1] - durations[0]) <= 2e-3 * durations[0], (i, durations)
+        else:
+            assert durations[1] < durations[0], (i, durations)
+    p = soave.Program(robot, q0)
+    with pytest.raises(soave.InvalidInputError, match="invalid time_optimal = True with fly"):
+        p.move_to(target, time_optimal=True, fly=50)
+    with pytest.raises(soave.InvalidInputError, match="path_tolerance: it applies with time_optimal=True only"):
+        p.move_to(target, path="linear", path_tolerance=1e-6, **lim)
+    with pytest.raises(soave.InvalidInputError, match="invalid time_optimal: must be True or False"):
+        p.move_to(target, time_optimal="yes")

@@ -211,7 +211,7 @@ const LINEAR_KEYS: [&str; 8] = [
 /// How a relative move (or move_to) gets to its target, from its keyword arguments: `path`
 /// ('joint', the default, or 'linear'), the options of joint_to or of linear_to for that path,
 /// and fly or fly_distance.
-fn path_of(period: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<mo::Path> {
+fn path_of(period: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<(mo::Path, Option<f64>)> {
     let get = |key: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
         match kwargs {
             Some(d) => d.get_item(key),
@@ -252,18 +252,42 @@ fn path_of(period: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<mo::Path
         for k in d.keys() {
             let k: String = k.extract()?;
             let common = if path == "linear" {
-                &["path", "fly", "fly_distance", "fly_cart"][..]
+                &[
+                    "path",
+                    "fly",
+                    "fly_distance",
+                    "fly_cart",
+                    "time_optimal",
+                    "path_tolerance",
+                ][..]
             } else {
-                &["path", "fly", "fly_distance"][..]
+                &["path", "fly", "fly_distance", "time_optimal"][..]
             };
             if !(allowed.contains(&k.as_str()) || common.contains(&k.as_str())) {
                 return Err(InvalidInputError::new_err(format!(
-                    "invalid keyword {k:?} for path = {path:?}: allowed are path, fly, fly_distance, {}",
+                    "invalid keyword {k:?} for path = {path:?}: allowed are {}, {}",
+                    common.join(", "),
                     allowed.join(", ")
                 )));
             }
         }
     }
+    let time_optimal = match get("time_optimal")? {
+        Some(v) if !v.is_none() => v.extract::<bool>().map_err(|_| {
+            InvalidInputError::new_err("invalid time_optimal: must be True or False")
+        })?,
+        _ => false,
+    };
+    let tolerance = if time_optimal {
+        Some(path_tolerance_of(num("path_tolerance")?.unwrap_or(1e-5))?)
+    } else {
+        if num("path_tolerance")?.is_some() {
+            return Err(InvalidInputError::new_err(
+                "invalid path_tolerance: it applies with time_optimal=True only",
+            ));
+        }
+        None
+    };
     let (fly, fly_distance) = (num("fly")?, num("fly_distance")?);
     if path == "joint" {
         let o = options(
@@ -275,7 +299,7 @@ fn path_of(period: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<mo::Path
             fly,
             fly_distance,
         )?;
-        return Ok(mo::Path::Joint(o));
+        return Ok((mo::Path::Joint(o), tolerance));
     }
     let mut limits = [0.0; 4];
     for (k, key) in LINEAR_KEYS[..4].iter().enumerate() {
@@ -291,10 +315,171 @@ fn path_of(period: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<mo::Path
         text("orientation")?.as_deref().unwrap_or("axis_angle"),
         text("config")?.as_deref(),
     )?;
-    Ok(mo::Path::Linear(
-        o,
-        ending3(fly, fly_distance, num("fly_cart")?)?,
+    Ok((
+        mo::Path::Linear(o, ending3(fly, fly_distance, num("fly_cart")?)?),
+        tolerance,
     ))
+}
+
+/// Adds a move to the world pose `world` along `path` timed by TOPP (stopping at its target):
+/// a linear move as [`push_time_optimal`]; a joint move to the IK solution nearest where the
+/// program stands, along its straight joint-space line, under the model's velocity limits
+/// times the speed override, its acceleration limits times the lower of the acceleration and
+/// deceleration overrides and its effort limits (torque with friction).
+fn push_time_optimal_to(
+    p: &mut mo::Program,
+    world: &soave_robot::Transform,
+    path: &mo::Path,
+    tolerance: f64,
+) -> mo::Result<usize> {
+    let index = p.len();
+    match path {
+        mo::Path::Linear(o, end) => {
+            let user = p.frames().to_user(world);
+            push_time_optimal(p, None, &user, o, *end, tolerance)
+        }
+        mo::Path::Joint(o) => {
+            if o.end.blends() {
+                return Err(mo::Error::invalid(
+                    "time_optimal",
+                    "True with fly or fly_distance",
+                    "a time-optimal move stops at its target: leave the fly options out",
+                ));
+            }
+            let mut kin = p.model().clone();
+            p.frames().apply(&mut kin);
+            let q = soave_robot::ik_nearest(&kin, world, p.current()).map_err(|e| {
+                mo::Error::at_move(index, format!("target unreachable: {e}"), Some(1.0))
+            })?;
+            p.model()
+                .check_limits(&q)
+                .map_err(|e| mo::Error::from(e).in_move(index))?;
+            let (mut v, mut a) = p.model().kinematic_limits()?;
+            let ka = o.acceleration.min(o.deceleration) / 100.0;
+            v.iter_mut().for_each(|x| *x *= o.speed / 100.0);
+            a.iter_mut().for_each(|x| *x *= ka);
+            let mut limits = soave_topp::Limits::symmetric(&v, &a)
+                .map_err(|e| mo::Error::invalid("limits", "as given", e.to_string()))?;
+            if let Some(t) = mo::time_optimal::model_limits(p.model())?.torque {
+                limits = limits.with_torque(t);
+            }
+            // the straight joint line, linear in the path parameter
+            let lines = p
+                .current()
+                .iter()
+                .zip(&q)
+                .map(|(x, y)| {
+                    soave_traj::PiecewisePolynomial::new(vec![0.0, 1.0], 2, vec![*x, y - x])
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let path = soave_topp::JointPath::new(&lines).map_err(|e| {
+                mo::Error::at_move(index, format!("the joint move does not move: {e}"), None)
+            })?;
+            let seg = mo::TimeOptimal::new(&path, &limits, &soave_topp::Options::default())
+                .map_err(|e| e.in_move(index))?;
+            p.push(Box::new(seg), mo::End::Fine)
+        }
+    }
+}
+
+/// One move of a time-optimal chain from its dict (see `Program.time_optimal_chain`).
+fn chain_move(
+    p: &mo::Program,
+    chain: &mut mo::ToppChain,
+    k: usize,
+    item: &Bound<'_, PyAny>,
+) -> PyResult<()> {
+    let d = item
+        .cast::<PyDict>()
+        .map_err(|_| InvalidInputError::new_err(format!("invalid moves[{k}]: must be a dict")))?;
+    let get = |key: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
+        Ok(d.get_item(key)?.filter(|v| !v.is_none()))
+    };
+    let num = |key: &str| -> PyResult<Option<f64>> {
+        get(key)?
+            .map(|v| {
+                v.extract::<f64>().map_err(|_| {
+                    InvalidInputError::new_err(format!(
+                        "invalid moves[{k}][{key:?}]: must be a number"
+                    ))
+                })
+            })
+            .transpose()
+    };
+    let text = |key: &str| -> PyResult<Option<String>> {
+        get(key)?
+            .map(|v| {
+                v.extract::<String>().map_err(|_| {
+                    InvalidInputError::new_err(format!(
+                        "invalid moves[{k}][{key:?}]: must be a string"
+                    ))
+                })
+            })
+            .transpose()
+    };
+    let joint = get("q")?.is_some();
+    let allowed: &[&str] = if joint {
+        &["q", "fly", "fly_distance"]
+    } else {
+        &[
+            "pose",
+            "via",
+            "fly",
+            "fly_distance",
+            "linear_speed",
+            "linear_acceleration",
+            "angular_speed",
+            "angular_acceleration",
+            "law",
+            "max_jerk",
+            "orientation",
+            "config",
+        ]
+    };
+    for key in d.keys() {
+        let key: String = key.extract()?;
+        if !allowed.contains(&key.as_str()) {
+            return Err(InvalidInputError::new_err(format!(
+                "invalid moves[{k}] key {key:?}: allowed are {} (a joint move has 'q', a linear or circular one 'pose')",
+                allowed.join(", ")
+            )));
+        }
+    }
+    let end = ending(num("fly")?, num("fly_distance")?)?;
+    if joint {
+        let q = vector(&get("q")?.expect("checked"), &format!("moves[{k}]['q']"))?;
+        return ok(chain.joint(&q, end).map(|_| ()));
+    }
+    let pose = get("pose")?.ok_or_else(|| {
+        InvalidInputError::new_err(format!(
+            "invalid moves[{k}]: needs 'q' (a joint move) or 'pose' (a linear or circular move)"
+        ))
+    })?;
+    let mut limits = [0.0; 4];
+    for (i, key) in LINEAR_KEYS[..4].iter().enumerate() {
+        limits[i] = num(key)?.ok_or_else(|| {
+            InvalidInputError::new_err(format!(
+                "invalid moves[{k}]: a linear or circular move needs {key:?}"
+            ))
+        })?;
+    }
+    let o = cartesian_options(
+        p.period(),
+        limits,
+        text("law")?.as_deref().unwrap_or("trapezoid"),
+        num("max_jerk")?,
+        text("orientation")?.as_deref().unwrap_or("axis_angle"),
+        text("config")?.as_deref(),
+    )?;
+    let world = p.frames().to_world(&pose_of(&pose)?);
+    match get("via")? {
+        None => ok(chain.linear(&world, &o, end).map(|_| ())),
+        Some(v) => {
+            let v = fixed(&v, &format!("moves[{k}]['via']"), 3, "a point [m]")?;
+            let v = p.frames().uframe * soave_robot::nalgebra::Point3::new(v[0], v[1], v[2]);
+            ok(chain.circular(&v.coords, &world, &o, end).map(|_| ()))
+        }
+    }
 }
 
 /// A pose argument that may be None (keep the frame as it is).
@@ -322,6 +507,14 @@ fn frame_of(
 #[pyclass(name = "Program", module = "soave")]
 pub struct PyProgram {
     inner: mo::Program,
+}
+
+impl PyProgram {
+    /// The current tool's TCP in the world where the program stands.
+    fn here(&self) -> mo::Result<soave_robot::Transform> {
+        let w = self.inner.current_pose()?;
+        Ok(self.inner.frames().to_world(&w))
+    }
 }
 
 #[pymethods]
@@ -576,8 +769,12 @@ impl PyProgram {
         pose: &Bound<'_, PyAny>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<usize> {
-        let path = path_of(self.inner.period(), kwargs)?;
+        let (path, topp) = path_of(self.inner.period(), kwargs)?;
         let pose = pose_of(pose)?;
+        if let Some(tol) = topp {
+            let world = self.inner.frames().to_world(&pose);
+            return ok(push_time_optimal_to(&mut self.inner, &world, &path, tol));
+        }
         ok(self.inner.move_to(&pose, &path))
     }
 
@@ -591,9 +788,19 @@ impl PyProgram {
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<usize> {
         let frame = relative_to(frame)?;
-        let path = path_of(self.inner.period(), kwargs)?;
+        let (path, topp) = path_of(self.inner.period(), kwargs)?;
         let by = fixed(by, "by", 3, "a vector [m]")?;
         let by = soave_robot::nalgebra::Vector3::new(by[0], by[1], by[2]);
+        if let Some(tol) = topp {
+            let index = self.inner.len();
+            let here = ok(self.here())?;
+            let world = ok(self
+                .inner
+                .frames()
+                .translated(&here, &by, frame)
+                .map_err(|e| e.in_move(index)))?;
+            return ok(push_time_optimal_to(&mut self.inner, &world, &path, tol));
+        }
         ok(self.inner.translate(&by, frame, &path))
     }
 
@@ -608,9 +815,19 @@ impl PyProgram {
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<usize> {
         let frame = relative_to(frame)?;
-        let path = path_of(self.inner.period(), kwargs)?;
+        let (path, topp) = path_of(self.inner.period(), kwargs)?;
         let axis = fixed(axis, "axis", 3, "a vector")?;
         let axis = soave_robot::nalgebra::Vector3::new(axis[0], axis[1], axis[2]);
+        if let Some(tol) = topp {
+            let index = self.inner.len();
+            let here = ok(self.here())?;
+            let world = ok(self
+                .inner
+                .frames()
+                .rotated(&here, &axis, angle, frame)
+                .map_err(|e| e.in_move(index)))?;
+            return ok(push_time_optimal_to(&mut self.inner, &world, &path, tol));
+        }
         ok(self.inner.rotate(&axis, angle, frame, &path))
     }
 
@@ -623,8 +840,16 @@ impl PyProgram {
         distance: f64,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<usize> {
-        let path = path_of(self.inner.period(), kwargs)?;
+        let (path, topp) = path_of(self.inner.period(), kwargs)?;
         let pose = pose_of(pose)?;
+        if let Some(tol) = topp {
+            let index = self.inner.len();
+            let world = ok(
+                mo::frames::near(&self.inner.frames().to_world(&pose), distance)
+                    .map_err(|e| e.in_move(index)),
+            )?;
+            return ok(push_time_optimal_to(&mut self.inner, &world, &path, tol));
+        }
         ok(self.inner.near(&pose, distance, &path))
     }
 
@@ -632,8 +857,107 @@ impl PyProgram {
     /// approach axis (the tool's z); path and options as move_to.
     #[pyo3(signature = (distance, **kwargs))]
     fn away(&mut self, distance: f64, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<usize> {
-        let path = path_of(self.inner.period(), kwargs)?;
+        let (path, topp) = path_of(self.inner.period(), kwargs)?;
+        if let Some(tol) = topp {
+            let index = self.inner.len();
+            let here = ok(self.here())?;
+            let world = ok(mo::frames::away(&here, distance).map_err(|e| e.in_move(index)))?;
+            return ok(push_time_optimal_to(&mut self.inner, &world, &path, tol));
+        }
         ok(self.inner.away(distance, &path))
+    }
+
+    /// A blended sequence timed by TOPP as one move: `moves` is a list of dicts, each a joint
+    /// move {'q': joints} or a linear move {'pose': pose, 'linear_speed', 'linear_acceleration',
+    /// 'angular_speed', 'angular_acceleration' (and law, max_jerk, orientation, config as
+    /// linear_to)} or, with 'via': [x, y, z], a circular one (poses and via in the user frame),
+    /// each but the last with 'fly' (% of half the shorter of its two moves) or 'fly_distance'
+    /// [m] (the TCP within it of the via point), the last without. Their joint paths (the
+    /// Cartesian ones fitted within path_tolerance) are joined, the corners rounded in joint
+    /// space (corners='cubic', the fastest, or 'quintic', continuous in q''), and timed by one
+    /// TOPP at rest at its ends under the arm's velocity, acceleration and effort limits and the
+    /// lowest linear_speed of its Cartesian moves. Adds one move (the chain) and returns a dict:
+    /// index (the move's), duration [s], tcp_speed (the limit kept, or None), moves (per move:
+    /// kind, start, end [s on the chain's clock: when it passes the via points], path_start,
+    /// path_end, fit_deviation [m] or None) and corners (per corner: from, radius, start, end,
+    /// joint_deviation, tcp_deviation, tcp_max_distance [m]).
+    #[pyo3(signature = (moves, *, path_tolerance = 1e-5, corners = "cubic"))]
+    fn time_optimal_chain<'py>(
+        &mut self,
+        py: Python<'py>,
+        moves: &Bound<'_, PyAny>,
+        path_tolerance: f64,
+        corners: &str,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let tol = path_tolerance_of(path_tolerance)?;
+        let shape = match corners {
+            "cubic" => mo::CornerShape::Cubic,
+            "quintic" => mo::CornerShape::Quintic,
+            other => {
+                return Err(InvalidInputError::new_err(format!(
+                    "invalid corners = {other:?}: must be 'cubic' or 'quintic'"
+                )))
+            }
+        };
+        let list = moves
+            .cast::<PyList>()
+            .map_err(|_| InvalidInputError::new_err("invalid moves: must be a list of dicts"))?;
+        let mut kin = self.inner.model().clone();
+        self.inner.frames().apply(&mut kin);
+        let mut chain = ok(mo::ToppChain::new(
+            &std::sync::Arc::new(kin),
+            self.inner.current(),
+        ))?;
+        chain.set_corner_shape(shape);
+        for (k, item) in list.iter().enumerate() {
+            chain_move(&self.inner, &mut chain, k, &item)?;
+        }
+        let topp = mo::CartesianTopp {
+            limits: Some(ok(mo::time_optimal::model_limits(self.inner.model()))?),
+            tolerance: tol,
+            angular_tolerance: tol,
+            ..mo::CartesianTopp::default()
+        };
+        let index = self.inner.len();
+        let seg = ok(py
+            .detach(|| chain.build(&topp))
+            .map_err(|e| e.in_move(index)))?;
+        let rep = seg
+            .chain()
+            .expect("a chain's timing has its report")
+            .clone();
+        let duration = mo::Segment::duration(&seg);
+        let index = ok(self.inner.push(Box::new(seg), mo::End::Fine))?;
+        let out = PyDict::new(py);
+        set!(out, "index", index)?;
+        set!(out, "duration", duration)?;
+        set!(out, "tcp_speed", rep.tcp_speed)?;
+        let ms = PyList::empty(py);
+        for m in &rep.moves {
+            let d = PyDict::new(py);
+            set!(d, "kind", m.kind)?;
+            set!(d, "start", m.start)?;
+            set!(d, "end", m.end)?;
+            set!(d, "path_start", m.path_start)?;
+            set!(d, "path_end", m.path_end)?;
+            set!(d, "fit_deviation", m.fit.map(|f| f.position_deviation))?;
+            ms.append(d)?;
+        }
+        set!(out, "moves", ms)?;
+        let cs = PyList::empty(py);
+        for c in &rep.corners {
+            let d = PyDict::new(py);
+            set!(d, "from", c.from)?;
+            set!(d, "radius", c.radius)?;
+            set!(d, "start", c.start)?;
+            set!(d, "end", c.end)?;
+            set!(d, "joint_deviation", c.joint_deviation)?;
+            set!(d, "tcp_deviation", c.tcp_deviation)?;
+            set!(d, "tcp_max_distance", c.tcp_max_distance)?;
+            cs.append(d)?;
+        }
+        set!(out, "corners", cs)?;
+        Ok(out)
     }
 
     /// A pause of `seconds` where the program stands.
