@@ -197,6 +197,45 @@ struct Rec {
     fallback: Option<String>,
     /// Why the uniform timing of a move that asked for TOPP failed, where TOPP timed it.
     uniform_failure: Option<String>,
+    /// For a move that asked for TOPP: the joint limits and the TCP speed limit it asked for
+    /// (a blended chain of such moves is timed under the tightest of its moves').
+    topp: Option<(Limits, Option<f64>)>,
+    /// For a move of a blended chain TOPP timed ([`SimArm::set_time_optimal`]): its part.
+    in_chain: Option<ChainPart>,
+    /// For the last move of a blended chain whose moves all asked for TOPP: how it was timed.
+    chain_use: Option<ToppChainUse>,
+}
+
+/// A move's share of a blended chain timed by TOPP as one segment.
+#[derive(Debug, Clone)]
+struct ChainPart {
+    /// The chain's segment (the final program holds it once, at the chain's first move).
+    seg: Arc<dyn Segment>,
+    /// The move's index in the chain.
+    k: usize,
+    /// The move's start and end on the chain's clock [s].
+    span: (f64, f64),
+}
+
+/// A blended chain of moves that all asked for TOPP (`time_optimal.chain` in summary.json).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ToppChainUse {
+    /// The statements' lines (1-based), in order: MOVEFLY moves and the MOVE that ends it.
+    pub lines: Vec<u32>,
+    /// Its duration under the uniform blended timing [s].
+    pub duration_uniform: f64,
+    /// Its duration as one TOPP path [s] (`None` where TOPP could not time it).
+    pub duration_topp: Option<f64>,
+    /// Whether it runs TOPP's timing (the shorter one).
+    pub optimal: bool,
+    /// Per corner, the largest distance [m] of the TCP on the rounded corner from the via
+    /// point (at most the `$FLY_DIST` of a FLY_TOL/FLY_FROM corner).
+    pub corner_distance: Vec<f64>,
+    /// Per corner, the smallest distance [m] of the TCP from the via point: how far from it
+    /// the chain passes.
+    pub corner_deviation: Vec<f64>,
+    /// The largest TCP deviation of a linear or circular move's fitted joint path [m].
+    pub max_path_deviation: f64,
 }
 
 /// A run of moves each of which (but the last) blends into the next.
@@ -355,6 +394,20 @@ pub struct TimeOptimalUse {
     pub moves_topp_only: usize,
     /// Those moves, in queueing order, with the reason the uniform timing failed.
     pub topp_only: Vec<ToppOnly>,
+    /// Blended chains (MOVEFLY moves ending with a MOVE, all asking for TOPP) timed both
+    /// ways, and the moves in them.
+    pub chains: usize,
+    /// See `chains`.
+    pub chain_moves: usize,
+    /// Of the chains, those that run TOPP's timing.
+    pub chains_optimal: usize,
+    /// Their total duration under the uniform blended timing [s].
+    pub chain_duration_uniform: f64,
+    /// Their total duration as run (the shorter of the two per chain) [s].
+    pub chain_duration_optimal: f64,
+    /// Every chain whose moves all asked for TOPP, in order (a chain TOPP could not time is
+    /// also in `fallback`, at its last move).
+    pub chain: Vec<ToppChainUse>,
 }
 
 /// The home posture used when the caller gives none: for the PUMA 560 `(0, 0.8, -0.8, 0, 0.5,
@@ -707,7 +760,10 @@ impl SimArm {
     /// and deceleration overrides, and its effort limits (friction included). A move TOPP
     /// cannot time keeps the uniform timing and is reported ([`TimeOptimalUse::fallback`]);
     /// one whose uniform timing fails is timed by TOPP alone where TOPP can time it
-    /// ([`TimeOptimalUse::topp_only`]). Blended moves keep their timing. Off by default.
+    /// ([`TimeOptimalUse::topp_only`]). A run of MOVEFLY moves ending with a MOVE, all asking
+    /// for TOPP, is timed as one TOPP path ([`soave_motion::ToppChain`], docs/pdl2.md) where that
+    /// is shorter than its uniform blended timing ([`TimeOptimalUse::chain`]); such a MOVEFLY
+    /// lets the interpreter go on at once. Off by default.
     pub fn set_time_optimal(&mut self, on: bool) {
         self.time_optimal = on;
     }
@@ -736,10 +792,12 @@ impl SimArm {
     #[must_use]
     pub fn time_optimal_use(&self) -> Option<TimeOptimalUse> {
         if !self.time_optimal
-            && self
-                .recs
-                .iter()
-                .all(|r| r.uniform.is_none() && r.fallback.is_none() && r.uniform_failure.is_none())
+            && self.recs.iter().all(|r| {
+                r.uniform.is_none()
+                    && r.fallback.is_none()
+                    && r.uniform_failure.is_none()
+                    && r.chain_use.is_none()
+            })
         {
             return None;
         }
@@ -756,6 +814,12 @@ impl SimArm {
             fallback: Vec::new(),
             moves_topp_only: 0,
             topp_only: Vec::new(),
+            chains: 0,
+            chain_moves: 0,
+            chains_optimal: 0,
+            chain_duration_uniform: 0.0,
+            chain_duration_optimal: 0.0,
+            chain: Vec::new(),
         };
         for r in &self.recs {
             if let Some((uniform, topp)) = r.uniform {
@@ -766,6 +830,21 @@ impl SimArm {
                 u.duration_topp += topp;
                 u.duration_optimal += r.seg.duration();
                 u.max_path_deviation = u.max_path_deviation.max(r.deviation.unwrap_or(0.0));
+            }
+            if let Some(c) = &r.chain_use {
+                if c.duration_topp.is_some() {
+                    u.chains += 1;
+                    u.chain_moves += c.lines.len();
+                    u.chains_optimal += usize::from(c.optimal);
+                    u.chain_duration_uniform += c.duration_uniform;
+                    u.chain_duration_optimal += if c.optimal {
+                        c.duration_topp.unwrap_or(c.duration_uniform)
+                    } else {
+                        c.duration_uniform
+                    };
+                    u.max_path_deviation = u.max_path_deviation.max(c.max_path_deviation);
+                }
+                u.chain.push(c.clone());
             }
             if let Some(reason) = &r.uniform_failure {
                 u.max_path_deviation = u.max_path_deviation.max(r.deviation.unwrap_or(0.0));
@@ -876,6 +955,176 @@ impl SimArm {
             (rec.seg, rec.joint, rec.linear) = (seg, None, None);
         }
         Ok(())
+    }
+
+    /// Times the blended chain of moves `first..` and `rec` (the MOVE that ends it, queued at
+    /// `queued`) as one TOPP path when every move of it asked for TOPP, and runs that timing
+    /// where it is the shorter; where TOPP cannot time it, the chain keeps its uniform blended
+    /// timing and `rec` says why (`fallback`).
+    fn time_chain(&mut self, first: usize, rec: &mut Rec, queued: f64) {
+        let index = self.recs.len();
+        if first >= index
+            || rec.topp.is_none()
+            || self.recs[first..].iter().any(|r| r.topp.is_none())
+        {
+            return;
+        }
+        let t0 = self.recs[first].start;
+        let uniform = rec.finish - t0;
+        let lines: Vec<u32> = self.recs[first..]
+            .iter()
+            .map(|r| r.line)
+            .chain([rec.line])
+            .collect();
+        let mut usage = ToppChainUse {
+            lines: lines.clone(),
+            duration_uniform: uniform,
+            duration_topp: None,
+            optimal: false,
+            corner_distance: Vec::new(),
+            corner_deviation: Vec::new(),
+            max_path_deviation: 0.0,
+        };
+        match self.chain_timing(first, rec, queued, t0) {
+            Ok((seg, motion, report, k)) => {
+                let d = seg.duration();
+                usage.duration_topp = Some(d);
+                usage.corner_distance = report.corners.iter().map(|c| c.tcp_max_distance).collect();
+                usage.corner_deviation = report.corners.iter().map(|c| c.tcp_deviation).collect();
+                usage.max_path_deviation = report.max_fit_deviation();
+                if d < uniform {
+                    usage.optimal = true;
+                    let n = report.moves.len();
+                    let motion = Arc::new(motion);
+                    for (j, m) in report.moves.iter().enumerate() {
+                        let start = if j == 0 {
+                            0.0
+                        } else {
+                            report.corners[j - 1].start
+                        };
+                        let end = if j + 1 == n {
+                            m.end
+                        } else {
+                            report.corners[j].end
+                        };
+                        let span = (start * k, end * k);
+                        let r = if first + j < index {
+                            &mut self.recs[first + j]
+                        } else {
+                            &mut *rec
+                        };
+                        r.start = t0 + span.0;
+                        r.finish = t0 + span.1;
+                        r.plan = Some(PlanRef {
+                            motion: Arc::clone(&motion),
+                            t0,
+                            k: 0,
+                        });
+                        r.in_chain = Some(ChainPart {
+                            seg: Arc::clone(&seg),
+                            k: j,
+                            span,
+                        });
+                    }
+                }
+            }
+            Err(reason) => {
+                rec.fallback = Some(format!(
+                    "the blended chain of the moves on lines {lines:?} keeps its uniform timing: TOPP cannot time it as one path: {reason}"
+                ));
+            }
+        }
+        rec.chain_use = Some(usage);
+    }
+
+    /// The TOPP timing of the chain `first..` and `rec` from `t0` (see [`SimArm::time_chain`]):
+    /// the segment (slowed where the program's certificate asks), its plan, the chain's report
+    /// and the slow-down.
+    fn chain_timing(
+        &self,
+        first: usize,
+        rec: &Rec,
+        queued: f64,
+        t0: f64,
+    ) -> Result<(Arc<dyn Segment>, Motion, soave_motion::ChainReport, f64), String> {
+        if queued > t0 + TIME_EPS {
+            return Err(format!(
+                "the chain started moving at {t0:.6} s, before its last move was queued at {queued:.6} s (the moves of a chain must be queued before it starts: within the queue depth, without a pause between them)"
+            ));
+        }
+        let recs: Vec<&Rec> = self.recs[first..].iter().chain([rec]).collect();
+        if recs.iter().any(|r| !Arc::ptr_eq(&r.kin, &rec.kin)) {
+            return Err("its moves do not share one $TOOL and $BASE".into());
+        }
+        let q0 = if first == 0 {
+            self.q0.clone()
+        } else {
+            self.recs[first - 1].qf.clone()
+        };
+        let mut chain = soave_motion::ToppChain::new(&rec.kin, &q0).map_err(|e| e.to_string())?;
+        let last = recs.len() - 1;
+        let mut limits: Option<Limits> = None;
+        for (j, r) in recs.iter().enumerate() {
+            let end = if j < last { r.end } else { End::Fine };
+            let (l, speed) = r.topp.as_ref().expect("checked by the caller");
+            limits = Some(match limits {
+                None => l.clone(),
+                Some(mut m) => {
+                    for i in 0..m.velocity_upper.len() {
+                        m.velocity_upper[i] = m.velocity_upper[i].min(l.velocity_upper[i]);
+                        m.velocity_lower[i] = m.velocity_lower[i].max(l.velocity_lower[i]);
+                        m.acceleration_upper[i] =
+                            m.acceleration_upper[i].min(l.acceleration_upper[i]);
+                        m.acceleration_lower[i] =
+                            m.acceleration_lower[i].max(l.acceleration_lower[i]);
+                    }
+                    m
+                }
+            });
+            match (&r.cart, r.kind) {
+                (_, MoveKind::Joint) => chain.joint(&r.qf, end),
+                (Some(mv), _) => chain.cartesian(Arc::clone(mv), *speed, end),
+                (None, _) => {
+                    return Err(format!(
+                        "the move on line {} has no planned path to time",
+                        r.line
+                    ))
+                }
+            }
+            .map_err(|e| format!("the move on line {}: {e}", r.line))?;
+        }
+        let topp = CartesianTopp {
+            limits,
+            tolerance: self.path_tolerance.0,
+            angular_tolerance: self.path_tolerance.1,
+            ..CartesianTopp::default()
+        };
+        let timed = chain.build(&topp).map_err(|e| e.to_string())?;
+        let report = timed
+            .chain()
+            .expect("a chain's timing has its report")
+            .clone();
+        let mut seg: Arc<dyn Segment> = Arc::new(timed);
+        let plan = |seg: &Arc<dyn Segment>| -> Result<Motion, String> {
+            let mut p = Program::with_shared_model(Arc::clone(&self.model), &q0)
+                .and_then(|mut p| p.set_period(self.period).map(|()| p))
+                .map_err(|e| e.to_string())?;
+            p.push(Box::new(Shared(Arc::clone(seg))), End::Fine)
+                .and_then(|_| p.plan())
+                .map_err(|e| format!("its time-optimal timing is not certified: {e}"))
+        };
+        let m = plan(&seg)?;
+        let k = m
+            .slowed()
+            .iter()
+            .find(|x| x.index == 0)
+            .map_or(1.0, |x| x.factor);
+        if k > 1.0 {
+            seg = Arc::new(Scaled { seg, k });
+            let m = plan(&seg)?;
+            return Ok((seg, m, report, k));
+        }
+        Ok((seg, m, report, 1.0))
     }
 
     /// The model with `base` and `tool` in force.
@@ -1474,7 +1723,19 @@ impl Arm for SimArm {
             deviation: None,
             fallback: None,
             uniform_failure: None,
+            topp: None,
+            in_chain: None,
+            chain_use: None,
         };
+        let topp_asked = self.time_optimal || s.spd_opt == SpdOpt::Topp;
+        if topp_asked {
+            let speed = rec.cart.as_ref().map(|_| {
+                cartesian_options(s, self.period, self.cart_acc)
+                    .limits
+                    .max_linear_velocity
+            });
+            rec.topp = self.topp_limits(s).ok().map(|l| (l, speed));
+        }
         let queued = self.room_at(now, s.queue_depth);
         let index = self.recs.len();
         // Rule 3: blend into this move when the previous one flies and this one is queued by
@@ -1545,6 +1806,10 @@ impl Arm for SimArm {
             }
             let chain = self.chains.last_mut().expect("checked above");
             chain.last = index;
+            let first = chain.first;
+            if !end.blends() && topp_asked {
+                self.time_chain(first, &mut rec, queued);
+            }
         } else {
             let topp = self.time_optimal || s.spd_opt == SpdOpt::Topp;
             let asks = topp && matches!(rec.end, End::Fine);
@@ -1588,7 +1853,9 @@ impl Arm for SimArm {
         if rec.decided {
             rec.settle = self.settle_time(&rec)?;
         }
-        let resume_at = if cmd.advance {
+        let resume_at = if cmd.advance || (end.blends() && topp_asked) {
+            // a MOVEFLY that asks for TOPP looks ahead: its chain is timed as one path when
+            // the move that ends it is queued
             queued
         } else if end.blends() {
             Self::fly_start(&rec).max(queued)
@@ -1602,8 +1869,13 @@ impl Arm for SimArm {
             end: rec.finish,
         };
         self.steps.push(Step::Move(index));
-        // the planned Cartesian move was kept for TOPP only
-        rec.cart = None;
+        // the planned Cartesian move was kept for TOPP only (and for a chain it may join)
+        if !(topp_asked && end.blends()) {
+            rec.cart = None;
+            for r in self.recs.iter_mut().rev().take_while(|r| r.cart.is_some()) {
+                r.cart = None;
+            }
+        }
         self.recs.push(rec);
         Ok(q)
     }
@@ -1719,9 +1991,17 @@ impl Arm for SimArm {
                 }
                 Step::Move(i) => {
                     let r = &self.recs[i];
-                    let end = if r.blends { r.end } else { End::Fine };
-                    step_of[i] =
-                        Self::add(&mut p, r, end).map_err(|e| motion_fault(&label(i), &e))?;
+                    step_of[i] = match &r.in_chain {
+                        // a chain timed by TOPP is one segment, added at its first move
+                        Some(c) if c.k > 0 => step_of[i - 1],
+                        Some(c) => p
+                            .push(Box::new(Shared(Arc::clone(&c.seg))), End::Fine)
+                            .map_err(|e| motion_fault(&label(i), &e))?,
+                        None => {
+                            let end = if r.blends { r.end } else { End::Fine };
+                            Self::add(&mut p, r, end).map_err(|e| motion_fault(&label(i), &e))?
+                        }
+                    };
                 }
             }
         }
@@ -1740,9 +2020,16 @@ impl Arm for SimArm {
         let timing = motion.moves();
         let moves = step_of
             .iter()
-            .map(|&s| MoveSpan {
-                start: timing[s].start,
-                end: timing[s].end,
+            .zip(&self.recs)
+            .map(|(&s, r)| match &r.in_chain {
+                Some(c) => MoveSpan {
+                    start: timing[s].start + c.span.0,
+                    end: timing[s].start + c.span.1,
+                },
+                None => MoveSpan {
+                    start: timing[s].start,
+                    end: timing[s].end,
+                },
             })
             .collect();
         Ok(ArmRecord {

@@ -396,3 +396,290 @@ fn where_the_uniform_timing_fails_but_topp_can_time_the_move_topp_times_it() {
     assert_eq!((fu.moves, fu.moves_topp_only), (1, 0));
     assert!(q.end - q.start > f.end - f.start);
 }
+
+/// A joint move, a line, an arc (MOVEFLY) and a joint move back (MOVE) on the PUMA 560, on
+/// lines 10..=13, each asking for TOPP where `topp`.
+fn chain_program(m: &Model, topp: bool) -> Vec<MoveCommand> {
+    let home = soave_pdl::sim::home(m);
+    let q1 = vec![0.4, 0.6, -0.5, 0.3, 0.7, 0.2];
+    let p1 = soave_robot::tool_pose(m, &q1).unwrap();
+    let a = p1.translation.vector + Vector3::new(-0.1, 0.1, -0.05);
+    let b = a + Vector3::new(0.08, 0.08, 0.04);
+    let via = 0.5 * (a + b) + Vector3::new(0.03, -0.03, 0.02);
+    let spd = if topp { SpdOpt::Topp } else { SpdOpt::Const };
+    let mk = |kind, dest, line, fly, fly_type| MoveCommand {
+        arm: 1,
+        kind,
+        dest,
+        fly,
+        advance: false,
+        settings: MoveSettings {
+            spd_opt: spd,
+            fly_type,
+            fly_traj: FlyTraj::Tol,
+            fly_per: 60.0,
+            fly_dist: 0.02,
+            lin_spd: 0.5,
+            ..settings()
+        },
+        target_name: Some(format!("p{line}")),
+        line,
+    };
+    vec![
+        mk(
+            MoveKind::Joint,
+            Destination::To(Target::Joints(q1)),
+            10,
+            true,
+            FlyType::Norm,
+        ),
+        mk(
+            MoveKind::Linear,
+            Destination::To(at(a, &p1)),
+            11,
+            true,
+            FlyType::Cart,
+        ),
+        mk(
+            MoveKind::Circular,
+            Destination::Circular {
+                via: at(via, &p1),
+                to: at(b, &p1),
+            },
+            12,
+            true,
+            FlyType::Cart,
+        ),
+        mk(
+            MoveKind::Joint,
+            Destination::To(Target::Joints(home)),
+            13,
+            false,
+            FlyType::Norm,
+        ),
+    ]
+}
+
+#[test]
+fn a_movefly_chain_asking_for_topp_is_timed_as_one_path() {
+    let m = puma();
+    let mut uniform = SimArm::at_home(Arc::clone(&m), 0.002).unwrap();
+    let u = queue_all(&mut uniform, &chain_program(&m, false));
+    assert_eq!(uniform.time_optimal_use(), None);
+    let mut arm = SimArm::at_home(Arc::clone(&m), 0.002).unwrap();
+    let cmds = chain_program(&m, true);
+    let mut now = 0.0;
+    let mut t = Vec::new();
+    for c in &cmds {
+        let q = arm.queue(now, c).unwrap();
+        // a MOVEFLY that asks for TOPP lets the interpreter go on at once (look-ahead)
+        if c.fly {
+            assert_eq!(q.resume_at, now);
+        }
+        now = q.resume_at;
+        t.push((q.start, q.end));
+    }
+    let used = arm.time_optimal_use().unwrap();
+    eprintln!("uniform {u:?}\n{used:?}");
+    assert_eq!(
+        (
+            used.chains,
+            used.chain_moves,
+            used.chains_optimal,
+            used.fallbacks
+        ),
+        (1, 4, 1, 0),
+        "{used:?}"
+    );
+    let c = &used.chain[0];
+    assert_eq!(c.lines, [10, 11, 12, 13]);
+    // the uniform blended timing is the one the same program gets without TOPP
+    assert!(
+        (c.duration_uniform - (u[3].1 - u[0].0)).abs() < 1e-9,
+        "{c:?} {u:?}"
+    );
+    let d = c.duration_topp.unwrap();
+    assert!(d < c.duration_uniform && (used.chain_duration_optimal - d).abs() < 1e-12);
+    assert!(
+        c.max_path_deviation > 0.0 && c.max_path_deviation <= 1e-5,
+        "{c:?}"
+    );
+    // $FLY_TYPE = FLY_CART, $FLY_TRAJ = FLY_TOL: the TCP within $FLY_DIST = 2 cm of the via
+    // points of lines 11 and 12; the $FLY_PER = 60 % corner of line 10 passes its via point
+    assert_eq!(c.corner_distance.len(), 3);
+    for k in 1..3 {
+        assert!(
+            c.corner_distance[k] > 0.0 && c.corner_distance[k] <= 0.02 * (1.0 + 1e-9),
+            "{c:?}"
+        );
+    }
+    assert!(c
+        .corner_deviation
+        .iter()
+        .zip(&c.corner_distance)
+        .all(|(a, b)| a <= b && *a > 0.0));
+    eprintln!(
+        "chain: {d:.4} s against {:.4} s blended uniformly ({:.1} % faster)",
+        c.duration_uniform,
+        100.0 * (1.0 - d / c.duration_uniform)
+    );
+    // the final program runs the chain as one segment: it starts where the first move was
+    // queued to start and ends where the MOVE's queueing said (the earlier moves' ends were
+    // provisional); each move's span runs from where the chain leaves the previous move's
+    // path to where it rejoins the next one's, so consecutive spans overlap by the corner
+    let rec = arm.finish().unwrap();
+    assert_eq!(rec.moves.len(), 4);
+    assert!((rec.moves[0].start - t[0].0).abs() < 1e-9);
+    assert!((rec.moves[3].end - t[3].1).abs() < 1e-9 && (t[3].0 - rec.moves[3].start).abs() < 1e-9);
+    for w in rec.moves.windows(2) {
+        assert!(
+            w[0].start < w[1].start && w[1].start < w[0].end && w[0].end < w[1].end,
+            "{:?}",
+            rec.moves
+        );
+    }
+    assert!((rec.moves[3].end - rec.moves[0].start - d).abs() < 1e-9);
+    let motion = rec.motion.unwrap();
+    let cert = motion.certificate().clone();
+    assert!(cert.holds(soave_pdl::output::LIMIT_TOLERANCE), "{cert:?}");
+    // at 1 kHz and random times: within the joint limits, q and qd continuous
+    let (v, a) = m.kinematic_limits().unwrap();
+    let mut ws = soave_motion::Workspace::new(&m);
+    let mut st = soave_motion::JointState::zeros(6);
+    let n = (d * 1000.0) as usize;
+    let mut prev: Option<(Vec<f64>, Vec<f64>)> = None;
+    for k in 0..=n {
+        let time = rec.moves[0].start + k as f64 * 1e-3;
+        motion.eval(time, &mut ws, &mut st).unwrap();
+        for j in 0..6 {
+            assert!(st.qd[j].abs() <= v[j] * (1.0 + 1e-9), "joint {j} at {time}");
+            assert!(
+                st.qdd[j].abs() <= a[j] * (1.0 + 1e-9),
+                "joint {j} at {time}"
+            );
+        }
+        if let Some((q, qd)) = &prev {
+            for j in 0..6 {
+                assert!((st.q[j] - q[j]).abs() <= v[j] * 1e-3 * (1.0 + 1e-9));
+                assert!((st.qd[j] - qd[j]).abs() <= a[j] * 1e-3 * (1.0 + 1e-6));
+            }
+        }
+        prev = Some((st.q.clone(), st.qd.clone()));
+    }
+    // the arm passes where the moves' targets are near: at the end, the home posture
+    let end = arm.joints_at(rec.moves[3].end).unwrap();
+    let home = soave_pdl::sim::home(&m);
+    assert!(end.iter().zip(&home).all(|(x, y)| (x - y).abs() < 1e-9));
+}
+
+#[test]
+fn a_chain_that_is_not_all_topp_or_has_started_keeps_its_blended_timing() {
+    let m = puma();
+    let mut plain = SimArm::at_home(Arc::clone(&m), 0.002).unwrap();
+    let u = queue_all(&mut plain, &chain_program(&m, false));
+    // one MOVEFLY without SPD_TOPP: not a TOPP chain, the uniform timing, nothing reported
+    let mut cmds = chain_program(&m, true);
+    cmds[1].settings.spd_opt = SpdOpt::Const;
+    let mut arm = SimArm::at_home(Arc::clone(&m), 0.002).unwrap();
+    let mut now = 0.0;
+    let mut t = Vec::new();
+    for c in &cmds {
+        let q = arm.queue(now, c).unwrap();
+        now = q.resume_at;
+        t.push((q.start, q.end));
+    }
+    assert_eq!(arm.time_optimal_use(), None);
+    assert!((t[3].1 - u[3].1).abs() < 1e-9, "{t:?} {u:?}");
+    // all asking, but the last move queued after the chain started (a pause before it): the
+    // blended timing, and the fallback says why
+    let cmds = chain_program(&m, true);
+    let mut arm = SimArm::at_home(Arc::clone(&m), 0.002).unwrap();
+    let mut now = 0.0;
+    let mut t = Vec::new();
+    for (k, c) in cmds.iter().enumerate() {
+        let q = arm.queue(if k == 3 { now + 0.5 } else { now }, c).unwrap();
+        now = q.resume_at;
+        t.push((q.start, q.end));
+    }
+    let used = arm.time_optimal_use().unwrap();
+    assert_eq!(
+        (used.chains, used.chain.len(), used.fallbacks),
+        (0, 1, 1),
+        "{used:?}"
+    );
+    assert_eq!(used.chain[0].duration_topp, None);
+    let f = &used.fallback[0];
+    assert_eq!(f.line, 13);
+    assert!(
+        f.reason.contains("lines [10, 11, 12, 13]") && f.reason.contains("started moving"),
+        "{}",
+        f.reason
+    );
+    let rec = arm.finish().unwrap();
+    assert!(rec
+        .motion
+        .unwrap()
+        .certificate()
+        .holds(soave_pdl::output::LIMIT_TOLERANCE));
+}
+
+#[test]
+fn movefly_moves_with_spd_topp_through_the_interpreter_are_one_chain() {
+    let src = "PROGRAM t
+BEGIN
+  MOVEFLY LINEAR RELATIVE VEC(-100, 120, -100) IN BASE WITH $SPD_OPT = SPD_TOPP
+  MOVEFLY LINEAR RELATIVE VEC(100, 80, 50) IN BASE WITH $SPD_OPT = SPD_TOPP
+  MOVE LINEAR RELATIVE VEC(0, -150, 60) IN BASE WITH $SPD_OPT = SPD_TOPP
+END t
+";
+    let run = |src: &str| {
+        let (checked, _, _) =
+            soave_pdl::check_with_vars("t.pdl", src, "", &[6], &soave_pdl::Options::default());
+        assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+        let mut arm = SimArm::at_home(puma(), 0.002).unwrap();
+        let r = soave_pdl::run(
+            checked.program.as_ref().unwrap(),
+            &mut arm,
+            &RunOptions::default(),
+        );
+        assert!(r.completed(), "{:?}", r.error_line("t.pdl"));
+        let spans: Vec<(f64, f64)> = r
+            .timeline
+            .iter()
+            .filter_map(|e| match &e.kind {
+                EventKind::Move { start, end, .. } => Some((*start, *end)),
+                _ => None,
+            })
+            .collect();
+        (arm.time_optimal_use(), spans)
+    };
+    let (used, topp) = run(src);
+    let used = used.expect("the moves asked for TOPP");
+    let (none, uniform) = run(&src.replace(" WITH $SPD_OPT = SPD_TOPP", ""));
+    assert_eq!(none, None);
+    eprintln!("{used:?}\nTOPP {topp:?}\nuniform {uniform:?}");
+    assert_eq!(
+        (
+            used.chains,
+            used.chain_moves,
+            used.chains_optimal,
+            used.fallbacks
+        ),
+        (1, 3, 1, 0),
+        "{used:?}"
+    );
+    assert_eq!(used.chain[0].lines, [3, 4, 5]);
+    let (d, du) = (topp[2].1 - topp[0].0, uniform[2].1 - uniform[0].0);
+    assert!(
+        (du - used.chain_duration_uniform).abs() < 1e-9,
+        "{du} {used:?}"
+    );
+    assert!(
+        (d - used.chain_duration_optimal).abs() < 1e-9,
+        "{d} {used:?}"
+    );
+    assert!(d < du, "TOPP {d} vs uniform {du}");
+    let json = serde_json::to_value(&used).unwrap();
+    assert_eq!(json["chain"][0]["lines"], serde_json::json!([3, 4, 5]));
+    assert_eq!(json["chains"], 1);
+}
