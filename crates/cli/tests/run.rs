@@ -482,3 +482,53 @@ fn spd_topp_times_a_linear_move_and_a_move_topp_cannot_time_warns_and_runs_unifo
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn time_optimal_times_a_movefly_chain_as_one_path_in_the_summary() {
+    let dir = scratch("topp_chain");
+    std::fs::write(
+        dir.join("chain.pdl"),
+        "PROGRAM chain\nBEGIN\n  MOVEFLY LINEAR RELATIVE VEC(-100, 120, -100) IN BASE\n  MOVEFLY LINEAR RELATIVE VEC(100, 80, 50) IN BASE\n  MOVE LINEAR RELATIVE VEC(0, -150, 60) IN BASE\nEND chain\n",
+    )
+    .unwrap();
+    let plain = run_in(&dir, &["chain.pdl", "--out", "u"]);
+    assert_eq!(plain.status.code(), Some(0), "{}", text(&plain.stderr));
+    let u = json(&dir.join("u/summary.json"));
+    assert!(u.get("time_optimal").is_none());
+    let out = run_in(&dir, &["chain.pdl", "--out", "t", "--time-optimal"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        !text(&out.stderr).contains("runs with"),
+        "{}",
+        text(&out.stderr)
+    );
+    let s = json(&dir.join("t/summary.json"));
+    let t = &s["time_optimal"];
+    eprintln!("{t}");
+    assert_eq!(
+        (
+            t["chains"].as_u64(),
+            t["chain_moves"].as_u64(),
+            t["chains_optimal"].as_u64()
+        ),
+        (Some(1), Some(3), Some(1)),
+        "{t}"
+    );
+    assert_eq!(t["chain"][0]["lines"], serde_json::json!([3, 4, 5]), "{t}");
+    let f = |k: &str| t[k].as_f64().unwrap();
+    assert!(
+        f("chain_duration_optimal") < f("chain_duration_uniform"),
+        "{t}"
+    );
+    let d = |v: &serde_json::Value| v["motion_duration"].as_f64().unwrap();
+    // the whole run is shorter by what the chain saved
+    let saved = f("chain_duration_uniform") - f("chain_duration_optimal");
+    assert!(
+        (d(&u) - d(&s) - saved).abs() < 1e-6,
+        "{} {} {saved}",
+        d(&u),
+        d(&s)
+    );
+    assert_eq!(s["limits_held"], true);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
