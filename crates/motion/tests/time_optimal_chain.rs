@@ -447,3 +447,60 @@ fn a_chain_that_cannot_be_rounded_or_stops_inside_is_a_clear_error() {
     let e = ToppChain::new(&robot, &[f64::NAN; 6]).unwrap_err();
     assert!(e.to_string().contains("q0"), "{e}");
 }
+
+#[test]
+fn straight_on_reversing_and_very_short_moves_chain_or_fail_clearly() {
+    let robot = Arc::new(builtin("ur5e").unwrap());
+    let (v, a) = robot.kinematic_limits().unwrap();
+    let limits = Limits::symmetric(&v, &a).unwrap();
+    let topp = CartesianTopp {
+        limits: Some(limits.clone()),
+        ..CartesianTopp::default()
+    };
+    let q0 = UR[0];
+    let dq: Vec<f64> = UR[1].iter().zip(&q0).map(|(b, a)| b - a).collect();
+    let at = |k: f64| -> Vec<f64> { q0.iter().zip(&dq).map(|(a, d)| a + k * d).collect() };
+    // straight on: a corner that does not turn is no corner; the chain is the one line's TOPP
+    let mut c = ToppChain::new(&robot, &q0).unwrap();
+    c.joint(&at(0.4), End::Fly { percent: 100.0 }).unwrap();
+    c.joint(&at(1.0), End::Fine).unwrap();
+    let seg = c.build(&topp).unwrap();
+    let one = TimeOptimal::new(
+        &line(&q0, &at(1.0)),
+        &limits,
+        &Options {
+            grid: 2000,
+            ..Options::default()
+        },
+    )
+    .unwrap()
+    .duration();
+    assert!(
+        (seg.duration() - one).abs() <= 2e-3 * one,
+        "{} vs {one}",
+        seg.duration()
+    );
+    assert!(seg.chain().unwrap().corners[0].joint_deviation < 1e-12);
+    // a full reversal: the rounded corner turns back short of the via point, at rest there
+    let mut c = ToppChain::new(&robot, &q0).unwrap();
+    c.joint(&at(1.0), End::Fly { percent: 50.0 }).unwrap();
+    c.joint(&at(0.2), End::Fine).unwrap();
+    let seg = c.build(&topp).unwrap();
+    let rep = seg.chain().unwrap();
+    let d = seg.duration();
+    assert!(
+        d.is_finite() && d > 0.0 && rep.corners[0].joint_deviation > 0.0,
+        "{rep:?}"
+    );
+    check_limits(&robot, &seg, None);
+    // a very short move between two long ones: its corners share it
+    let mut c = ToppChain::new(&robot, &q0).unwrap();
+    c.joint(&UR[1], End::Fly { percent: 100.0 }).unwrap();
+    let mut tiny = UR[1].to_vec();
+    tiny[0] += 1e-6;
+    c.joint(&tiny, End::Fly { percent: 100.0 }).unwrap();
+    c.joint(&UR[2], End::Fine).unwrap();
+    let seg = c.build(&topp).unwrap();
+    assert!(seg.duration().is_finite());
+    check_limits(&robot, &seg, None);
+}
