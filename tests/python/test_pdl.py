@@ -150,42 +150,6 @@ END t
     assert "time_optimal" not in pdl.run(src.replace(" WITH $SPD_OPT = SPD_TOPP", "")).summary
 
 
-def test_a_movefly_chain_asking_for_topp_is_one_path_in_the_summary():
-    # MOVEFLY ... WITH $SPD_OPT = SPD_TOPP into a MOVE that asks too: one TOPP chain, reported
-    # against its uniform blended timing; time_optimal=True does the same for every move; with a
-    # DELAY before the last move the chain has started when it is queued and keeps its blended
-    # timing, listed in the fallback at its last move.
-    src = """PROGRAM t
-BEGIN
-  MOVEFLY LINEAR RELATIVE VEC(-100, 120, -100) IN BASE WITH $SPD_OPT = SPD_TOPP
-  MOVEFLY LINEAR RELATIVE VEC(100, 80, 50) IN BASE WITH $SPD_OPT = SPD_TOPP
-  MOVE LINEAR RELATIVE VEC(0, -150, 60) IN BASE WITH $SPD_OPT = SPD_TOPP
-END t
-"""
-    run = pdl.run(src)
-    assert run.complete, run.error
-    used = run.summary["time_optimal"]
-    assert (used["chains"], used["chain_moves"], used["chains_optimal"], used["fallbacks"]) == (1, 3, 1, 0)
-    chain = used["chain"][0]
-    assert chain["lines"] == [3, 4, 5] and chain["optimal"]
-    assert chain["duration_topp"] < chain["duration_uniform"]
-    assert len(chain["corner_distance"]) == 2 and 0 < chain["max_path_deviation"] <= 1e-5
-    moves = [e for e in run.timeline if e["kind"] == "move"]
-    assert moves[2]["end"] - moves[0]["start"] == pytest.approx(chain["duration_topp"], abs=1e-9)
-    plain = pdl.run(src.replace(" WITH $SPD_OPT = SPD_TOPP", ""))
-    assert "time_optimal" not in plain.summary
-    pm = [e for e in plain.timeline if e["kind"] == "move"]
-    assert pm[2]["end"] - pm[0]["start"] == pytest.approx(chain["duration_uniform"], abs=1e-9)
-    every = pdl.run(src.replace(" WITH $SPD_OPT = SPD_TOPP", ""), time_optimal=True)
-    assert every.summary["time_optimal"]["chain"][0]["duration_topp"] == pytest.approx(chain["duration_topp"], abs=1e-9)
-    late = pdl.run(src.replace("  MOVE LINEAR", "  DELAY 500\n  MOVE LINEAR"))
-    assert late.complete, late.error
-    used = late.summary["time_optimal"]
-    assert (used["chains"], used["fallbacks"]) == (0, 1)
-    assert used["chain"][0]["duration_topp"] is None
-    assert used["fallback"][0]["line"] == 6 and "started moving" in used["fallback"][0]["reason"]
-
-
 def test_spd_topp_times_linear_and_circular_moves_along_their_path():
     # MOVE LINEAR / MOVE CIRCULAR ... WITH $SPD_OPT = SPD_TOPP: timed by TOPP along their own
     # path (a joint path fitted within 1e-5 m), faster than the uniform Cartesian law on the

@@ -162,6 +162,43 @@ def test_torque_limits_against_toppra_and_no_violation(name, seed):
           f"ratio {ours.duration / peer.duration:.5f}; torque excess soave {e_ours:.2e} toppra {e_peer:.2e}")
 
 
+@pytest.mark.parametrize("name,seed", [(n, k) for n in ("puma560", "ur5e", "iiwa") for k in range(3)])
+def test_torque_limits_hold_on_coarse_grids(name, seed):
+    # Grids of 10 and 30 intervals: the certificate bounds the torque over each long interval
+    # by sub-intervals instead of refusing it; the torque is kept at 1 kHz and at random times,
+    # and the duration stays within a stated share of the default grid's (measured: +47 % to
+    # +97 % at 10 intervals, +11 % to +38 % at 30: the cost of one path acceleration over each
+    # long interval, as without torque limits).
+    robot = arm(name)
+    s, way, v, a, tau = torque_problem(seed, robot)
+    fine = soave.topp(s, way, v, a, robot=robot, torque=tau, friction=False).duration
+    for grid, most in ((10, 2.1), (30, 1.45)):
+        r = soave.topp(s, way, v, a, robot=robot, torque=tau, friction=False, grid=grid)
+        q, qd, qdd = r.eval(np.concatenate([resample(r, seed), np.asarray(r.times)]))
+        assert excess(qd, qdd, v, a) <= 1e-9
+        assert torque_excess(robot, q, qd, qdd, tau, friction=False) <= 1e-9
+        assert fine <= r.duration <= most * fine, (grid, r.duration, fine)
+        print(f"{name} {seed} grid {grid}: {r.duration:.4f} s against {fine:.4f} s ({r.duration / fine - 1:+.1%})")
+
+
+def test_the_benchmark_problem_on_coarse_grids():
+    # bench/bench_topp.py's problem: the torque limits (60 % of the effort) do not bind on this
+    # path, so each grid's duration is the one without them.
+    robot = soave.Robot.builtin("puma560")
+    rng = np.random.default_rng(1000)
+    s = np.linspace(0, 1, 8)
+    way = rng.uniform(-1.2, 1.2, (8, 6))
+    v, a, tau = np.full(6, 2.0), np.full(6, 10.0), 0.6 * robot.limits["effort"]
+    for grid in (10, 30):
+        r = soave.topp(s, way, v, a, robot=robot, torque=tau, friction=False, grid=grid)
+        k = soave.topp(s, way, v, a, grid=grid)
+        assert abs(r.duration - k.duration) <= 1e-9 * k.duration
+        q, qd, qdd = r.eval(np.concatenate([resample(r, grid), np.asarray(r.times)]))
+        assert torque_excess(robot, q, qd, qdd, tau, friction=False) <= 1e-9
+        lo, hi = r.torque_range
+        assert np.all(hi <= tau) and np.all(lo >= -tau)
+
+
 @needs_pin
 @pytest.mark.parametrize("seed", range(2))
 def test_urdf_arm_torques_checked_by_pinocchio(seed):

@@ -78,7 +78,39 @@ pub(crate) struct Enclosures {
     roots: Vec<f64>,
     /// Jet evaluations so far.
     pub(crate) evals: usize,
+    /// Per interval: its decomposition at `k + 1` equally spaced points (an index into
+    /// `subs`, `u32::MAX` for none yet), computed where a chord bound over the whole interval
+    /// does not hold.
+    sub_of: Vec<u32>,
+    subs: Vec<Sub>,
+    work: Option<crate::dynamics::Work>,
+    /// Point decompositions so far (for the sub-intervals).
+    pub(crate) points: usize,
+    /// The viscous coefficient of each joint (zero without friction), set on first use.
+    fv: Vec<f64>,
 }
+
+/// The float decomposition of one interval at `k + 1` equally spaced points, `[p n + j]`:
+/// `a`, `b`, `c` and the viscous coefficient `fv q'` (zero without friction).
+struct Sub {
+    k: usize,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    c: Vec<f64>,
+    w: Vec<f64>,
+}
+
+/// The most sub-intervals of one grid interval before its box is halved instead (the
+/// curvature margin falls as `1/k²`), and the most of all, where the box is one interval and
+/// the bound still exceeds a limit it is expected to hold (at rest under gravity near a
+/// limit, on a long interval of a coarse grid).
+const MAX_SUB: usize = 64;
+const MAX_SUB_ALL: usize = 1024;
+/// A box of at least `SPLIT_BOX` intervals is halved rather than an interval of it cut into
+/// more than `SPLIT_SUB` sub-intervals (a box's jets cost about as much as 15 point
+/// decompositions, and a box's enclosure narrows about in proportion to its length).
+const SPLIT_SUB: usize = 4;
+const SPLIT_BOX: usize = 8;
 
 /// The exact range of the polynomial `c` (ascending) over `[0, l]`: its ends and the roots of
 /// its derivative (`dc`, a buffer).
@@ -120,6 +152,11 @@ impl Enclosures {
             deriv: Vec::new(),
             roots: Vec::new(),
             evals: 0,
+            sub_of: vec![u32::MAX; m],
+            subs: Vec::new(),
+            work: None,
+            points: 0,
+            fv: Vec::new(),
         };
         let mut i0 = 0;
         for i in 1..=m {
@@ -229,6 +266,120 @@ impl Enclosures {
         self.push(mid, i1);
         true
     }
+
+    /// The decomposition of interval `i` at (at least) `k + 1` equally spaced points (`fv`:
+    /// the viscous coefficients, zero without friction), computed on first use and kept for
+    /// the later rounds (it depends on the path alone).
+    fn sub(&mut self, pre: &Pre, i: usize, k: usize, fv: &[f64]) -> &Sub {
+        let at = self.sub_of[i];
+        if at != u32::MAX && self.subs[at as usize].k >= k {
+            return &self.subs[at as usize];
+        }
+        let n = self.n;
+        let o = pre.order;
+        let dl = pre.s[i + 1] - pre.s[i];
+        let len = (k + 1) * n;
+        let mut sb = Sub {
+            k,
+            a: vec![0.0; len],
+            b: vec![0.0; len],
+            c: vec![0.0; len],
+            w: vec![0.0; len],
+        };
+        let work = self
+            .work
+            .get_or_insert_with(|| crate::dynamics::Work::new(&self.model));
+        let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for p in 0..=k {
+            let sg = dl * p as f64 / k as f64;
+            for j in 0..n {
+                let c = &pre.local[(i * n + j) * o..(i * n + j + 1) * o];
+                // Horner for the value and the first two derivatives.
+                let (mut v, mut d, mut dd) = (0.0, 0.0, 0.0);
+                for &cf in c.iter().rev() {
+                    dd = dd * sg + 2.0 * d;
+                    d = d * sg + v;
+                    v = v * sg + cf;
+                }
+                q[j] = v;
+                d1[j] = d;
+                d2[j] = dd;
+            }
+            let r = p * n..(p + 1) * n;
+            crate::dynamics::decompose_fused(
+                &self.model,
+                work,
+                &q,
+                &d1,
+                &d2,
+                &mut sb.a[r.clone()],
+                &mut sb.b[r.clone()],
+                &mut sb.c[r.clone()],
+            );
+            for j in 0..n {
+                sb.w[p * n + j] = fv[j] * d1[j];
+            }
+        }
+        self.points += k + 1;
+        if at == u32::MAX {
+            self.sub_of[i] = self.subs.len() as u32;
+            self.subs.push(sb);
+            self.subs.last().expect("pushed")
+        } else {
+            self.subs[at as usize] = sb;
+            &self.subs[at as usize]
+        }
+    }
+}
+
+/// Bounds of joint `j`'s torque (without Coulomb) on interval `i` at `(x0, u)` from its
+/// `sub.k` sub-intervals: on each, the chord of its exact ends plus `(Δ/k)²/8` times the range
+/// of `f''` (the box's enclosure `t`), and the viscous term's excess over its chord.
+#[allow(clippy::too_many_arguments)]
+fn sub_bound(
+    sub: &Sub,
+    t: &[Iv; 9],
+    n: usize,
+    j: usize,
+    dl: f64,
+    x0: f64,
+    u: f64,
+    w3: f64,
+) -> (f64, f64) {
+    let k = sub.k;
+    let h = dl / k as f64;
+    let x_at = |p: usize| (x0 + 2.0 * u * h * p as f64).max(0.0);
+    let end = |p: usize, y: f64| {
+        let e = p * n + j;
+        let (a, b, c) = (sub.a[e] * u, sub.b[e] * y, sub.c[e]);
+        let w = if sub.w[e] != 0.0 {
+            sub.w[e] * y.sqrt()
+        } else {
+            0.0
+        };
+        let pad = PAD * (a.abs() + b.abs() + c.abs() + w.abs()) + 1e-10;
+        let v = a + b + c + w;
+        (v - pad, v + pad)
+    };
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let (mut xa, mut ea) = (x_at(0), end(0, x_at(0)));
+    for p in 0..k {
+        let xb = x_at(p + 1);
+        let eb = end(p + 1, xb);
+        let m = curvature(t, h, u, xa, xb);
+        let (up, down) = ((-m.lo).max(0.0), m.hi.max(0.0));
+        let (wa, wb) = (sub.w[p * n + j], sub.w[(p + 1) * n + j]);
+        let (vlo, vhi) = if wa != 0.0 || wb != 0.0 {
+            viscous_excess(wa, wb, w3, h, xa, xb)
+        } else {
+            (0.0, 0.0)
+        };
+        hi = hi.max(ea.1.max(eb.1) + up + vhi);
+        lo = lo.min(ea.0.min(eb.0) - down + vlo);
+        xa = xb;
+        ea = eb;
+    }
+    (lo, hi)
 }
 
 /// Below this share of a limit a box's curvature margin is taken as it is (the limits of an
@@ -289,6 +440,7 @@ pub(crate) fn certify_torque(
     u: f64,
     lo: &mut [f64],
     hi: &mut [f64],
+    aim: Option<(&[f64], &[f64])>,
 ) -> f64 {
     let n = pre.n;
     let dl = pre.s[i + 1] - pre.s[i];
@@ -312,15 +464,21 @@ pub(crate) fn certify_torque(
         };
         let ((l0, h0), (l1, h1)) = (end(e0, x0.max(0.0)), end(e1, x1));
         let viscous = pre.tv[e0] != 0.0 || pre.tv[e1] != 0.0;
+        let w3 = if viscous {
+            t.model.joints()[j].friction.viscous.abs() * third(pre, i, j, &mut dc, &mut roots)
+        } else {
+            0.0
+        };
         let (vlo, vhi) = if viscous {
-            let fv = t.model.joints()[j].friction.viscous;
-            let w3 = fv.abs() * third(pre, i, j, &mut dc, &mut roots);
             viscous_excess(pre.tv[e0], pre.tv[e1], w3, dl, x0, x1)
         } else {
             (0.0, 0.0)
         };
         let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
         let (tu, tl) = (t.upper[j], t.lower[j]);
+        // Where the bound is refined: over the limits, or over the aim where one is given.
+        let (au, al) = aim.map_or((tu, tl), |(l, h)| (h[j], l[j]));
+        let torque = t;
         let (l, h) = loop {
             let b = enc.box_of(pre, i);
             let t = &enc.terms[b * n + j];
@@ -329,7 +487,7 @@ pub(crate) fn certify_torque(
             let (up, down) = ((-m.lo).max(0.0), m.hi.max(0.0));
             let mut h = h0.max(h1) + up + vhi + fu;
             let mut l = l0.min(l1) - down + vlo + fl;
-            if !viscous && (h > tu || l < tl) {
+            if !viscous && (h > au || l < al) {
                 // First-order bounds, wider than the chord bound near the grid, at times
                 // tighter on a coarse box far from a limit: the enclosure of the torque itself
                 // over the box, and the ends plus half the interval times the range of
@@ -341,21 +499,148 @@ pub(crate) fn certify_torque(
                 h = h.min(f.hi + fu).min((h0 + rise).max(h1 + fall) + fu);
                 l = l.max(f.lo + fl).max((l0 - fall).min(l1 - rise) + fl);
             }
-            let over_hi = h > tu && up > REFINE * tu;
-            let over_lo = l < tl && -down < REFINE * tl;
-            if (over_hi || over_lo) && enc.split(i) {
+            let over_hi = h > au && up > REFINE * tu;
+            let over_lo = l < al && -down < REFINE * tl;
+            if !(over_hi || over_lo) {
+                break (l, h);
+            }
+            // Sub-intervals: the margin falls as 1/k², the ends of each are exact. k such that
+            // the margin comes under half the room the ends leave (or half their excess), and
+            // not under REFINE of the limit.
+            let need = |margin: f64, room: f64, limit: f64| {
+                let target = (0.5 * room.abs()).max(REFINE * limit.abs());
+                (margin / target).sqrt()
+            };
+            let mut want = 1.0f64;
+            if over_hi {
+                want = want.max(need(up, au - h0.max(h1) - vhi - fu, tu));
+            }
+            if over_lo {
+                want = want.max(need(down, l0.min(l1) + vlo + fl - al, tl));
+            }
+            let k = (want.ceil() as usize).max(2).next_power_of_two();
+            let (b0, b1) = enc.span[b];
+            if (k > MAX_SUB || (k > SPLIT_SUB && b1 - b0 >= SPLIT_BOX)) && enc.split(i) {
                 continue;
             }
-            break (l, h);
+            if enc.fv.len() != n {
+                enc.fv = (0..n)
+                    .map(|q| {
+                        if torque.friction {
+                            torque.model.joints()[q].friction.viscous
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+            }
+            let fv = std::mem::take(&mut enc.fv);
+            let mut k = k.min(MAX_SUB);
+            let (sl, sh) = loop {
+                enc.sub(pre, i, k, &fv);
+                let sb = &enc.subs[enc.sub_of[i] as usize];
+                let (sl, sh) = sub_bound(sb, &enc.terms[b * n + j], n, j, dl, x0, u, w3);
+                // Still over where the margin counts (the torque rises between the points
+                // more than the ends foretold): four times as many, up to the most.
+                let k2 = (sb.k * sb.k) as f64;
+                let more = (over_hi && sh + fu > au && up / k2 > REFINE * tu.abs())
+                    || (over_lo && sl + fl < al && down / k2 > REFINE * tl.abs());
+                if !more || sb.k >= MAX_SUB_ALL {
+                    break (sl, sh);
+                }
+                k = (4 * sb.k).min(MAX_SUB_ALL);
+            };
+            enc.fv = fv;
+            break (l.max(sl + fl), h.min(sh + fu));
         };
         lo[j] = lo[j].min(l);
         hi[j] = hi[j].max(h);
-        worst = worst.max(h / tu).max(l / tl);
+        // The ratio of the motion's own torque to the room the limit leaves over gravity and
+        // Coulomb friction at the ends (the solver's scale tightens that room), or to the
+        // limit where gravity leaves none.
+        let ratio = |v: f64, lim: f64, rest: f64| {
+            if v / lim <= 1.0 || (lim - rest) / lim <= 0.0 {
+                v / lim
+            } else {
+                (v - rest) / (lim - rest)
+            }
+        };
+        let (c0, c1) = (pre.tc[e0], pre.tc[e1]);
+        worst = worst
+            .max(ratio(h, tu, c0.max(c1) + fu))
+            .max(ratio(l, tl, c0.min(c1) + fl));
         if !(l.is_finite() && h.is_finite()) {
             worst = f64::INFINITY;
         }
     }
     worst
+}
+
+/// How close the certified torque range comes to the true one: an interval whose bound is
+/// more than this share of the limit beyond the largest (smallest) torque known to be reached
+/// is refined once the solution holds.
+pub(crate) const RANGE_SLACK: f64 = 5e-3;
+
+/// Narrows the certified torque range of a solution that holds (`x` per grid point, `u` per
+/// interval; `tlo`, `thi` per interval and joint, from [`certify_torque`]): the torque at the
+/// grid points is reached (the rigid and viscous terms exactly, Coulomb at least at its least),
+/// and every interval whose bound leaves that by more than [`RANGE_SLACK`] of the limit is
+/// refined towards it (sub-intervals, finer boxes), keeping the smaller bound.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn tighten_range(
+    pre: &Pre,
+    t: &crate::Torque,
+    enc: &mut Enclosures,
+    x: &[f64],
+    u: &[f64],
+    tlo: &mut [f64],
+    thi: &mut [f64],
+) {
+    let n = pre.n;
+    let m = pre.intervals();
+    let (mut top, mut bottom) = (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]);
+    for i in 0..m {
+        for k in 0..2 {
+            let y = x[i + k].max(0.0);
+            for j in 0..n {
+                let e = (2 * i + k) * n + j;
+                let f = pre.ta[e] * u[i] + pre.tb[e] * y + pre.tc[e] + pre.tv[e] * y.sqrt();
+                top[j] = top[j].max(f + pre.tfl[i * n + j]);
+                bottom[j] = bottom[j].min(f + pre.tfu[i * n + j]);
+            }
+        }
+    }
+    let aim_hi: Vec<f64> = (0..n)
+        .map(|j| top[j] + RANGE_SLACK * t.upper[j].abs())
+        .collect();
+    let aim_lo: Vec<f64> = (0..n)
+        .map(|j| bottom[j] - RANGE_SLACK * t.lower[j].abs())
+        .collect();
+    let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
+    for i in 0..m {
+        let r = i * n..(i + 1) * n;
+        let loose = (0..n).any(|j| thi[i * n + j] > aim_hi[j] || tlo[i * n + j] < aim_lo[j]);
+        if !loose {
+            continue;
+        }
+        lo.fill(f64::INFINITY);
+        hi.fill(f64::NEG_INFINITY);
+        certify_torque(
+            pre,
+            t,
+            enc,
+            i,
+            x[i],
+            u[i],
+            &mut lo,
+            &mut hi,
+            Some((&aim_lo, &aim_hi)),
+        );
+        for (j, (l, h)) in tlo[r.clone()].iter_mut().zip(&mut thi[r]).enumerate() {
+            *l = l.max(lo[j]);
+            *h = h.min(hi[j]);
+        }
+    }
 }
 
 /// Certifies the tool speed on interval `i`: the ratio to the limit and the bound.
@@ -648,7 +933,7 @@ mod tests {
                     bhi.fill(f64::NEG_INFINITY);
                     // (Its boxes are refined in another order than the solver's, so its ratio
                     // to the limits may differ from theirs by the refinement tolerance.)
-                    certify_torque(&pre, t, &mut enc, i, x0, u, &mut blo, &mut bhi);
+                    certify_torque(&pre, t, &mut enc, i, x0, u, &mut blo, &mut bhi, None);
                     let (_, vb) = certify_tcp(&pre, ts, &mut enc, i, x0, u);
                     let dl = pre.s[i + 1] - pre.s[i];
                     let (mut top, mut bottom) =

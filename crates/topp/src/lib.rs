@@ -54,6 +54,7 @@ pub use jerk::{parameterize_jerk, Jerk, JerkParameterization};
 pub use path::JointPath;
 
 use dynamics::Work;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Relative slack within which a point counts as satisfying a constraint in the LPs.
 const LP_TOL: f64 = 1e-10;
@@ -571,8 +572,76 @@ pub struct Parameterization {
     rounds: usize,
     velocity_peak: Vec<f64>,
     acceleration_peak: Vec<f64>,
-    torque_peak: Option<(Vec<f64>, Vec<f64>)>,
+    torque_peak: Option<TorqueRange>,
     tcp_peak: Option<f64>,
+}
+
+/// What narrowing the certified torque range needs: the grid's decomposition, the enclosures
+/// computed so far, the solution and the certificate's bounds per interval and joint.
+struct RangeWork {
+    pre: Pre,
+    torque: Torque,
+    enc: bound::Enclosures,
+    x: Vec<f64>,
+    u: Vec<f64>,
+    tlo: Vec<f64>,
+    thi: Vec<f64>,
+}
+
+/// The certified torque range of a result, narrowed to within [`bound::RANGE_SLACK`] of the
+/// limits of the torque reached on first request (shared by the clones of a result).
+#[derive(Clone)]
+struct TorqueRange {
+    range: Arc<OnceLock<(Vec<f64>, Vec<f64>)>>,
+    work: Arc<Mutex<Option<Box<RangeWork>>>>,
+}
+
+impl TorqueRange {
+    fn new(work: RangeWork) -> Self {
+        Self {
+            range: Arc::new(OnceLock::new()),
+            work: Arc::new(Mutex::new(Some(Box::new(work)))),
+        }
+    }
+
+    fn get(&self) -> &(Vec<f64>, Vec<f64>) {
+        self.range.get_or_init(|| {
+            let mut guard = self
+                .work
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            let w = guard.as_mut().expect("the range is narrowed once");
+            let RangeWork {
+                pre,
+                torque,
+                enc,
+                x,
+                u,
+                tlo,
+                thi,
+            } = &mut **w;
+            bound::tighten_range(pre, torque, enc, x, u, tlo, thi);
+            let n = pre.n;
+            let m = pre.intervals();
+            let lo = (0..n)
+                .map(|j| (0..m).fold(f64::INFINITY, |a, i| a.min(tlo[i * n + j])))
+                .collect();
+            let hi = (0..n)
+                .map(|j| (0..m).fold(f64::NEG_INFINITY, |a, i| a.max(thi[i * n + j])))
+                .collect();
+            *guard = None;
+            (lo, hi)
+        })
+    }
+}
+
+impl std::fmt::Debug for TorqueRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.range.get() {
+            Some(r) => write!(f, "TorqueRange({r:?})"),
+            None => write!(f, "TorqueRange(not narrowed yet)"),
+        }
+    }
 }
 
 impl Parameterization {
@@ -631,12 +700,17 @@ impl Parameterization {
     }
 
     /// The lowest and highest torque per joint over the motion (with torque limits only): the
-    /// certificate's bounds, which hold between the grid points as well as at them.
+    /// certificate's bounds, which hold between the grid points as well as at them. On the
+    /// first call they are narrowed (sub-intervals, finer enclosures) until each is within
+    /// 0.5 % of its limit of the torque reached at the grid points, or as close as 64
+    /// sub-intervals of single-interval enclosures get; that costs about as much again as the
+    /// certificate itself, which is why it waits to be asked for.
     #[must_use]
     pub fn torque_range(&self) -> Option<(&[f64], &[f64])> {
-        self.torque_peak
-            .as_ref()
-            .map(|(a, b)| (a.as_slice(), b.as_slice()))
+        self.torque_peak.as_ref().map(|r| {
+            let (a, b) = r.get();
+            (a.as_slice(), b.as_slice())
+        })
     }
 
     /// The highest tool-point speed over the motion (with a tool-speed limit only): the
@@ -950,7 +1024,10 @@ fn emit(
     }
     if let Some(t) = &lim.torque {
         for j in 0..n {
-            let (hi, lo) = (t.upper[j] * sc, t.lower[j] * sc);
+            // The scale tightens the room the limits leave over gravity and Coulomb friction
+            // (all of it a bound on the motion's own torque), not the limits themselves: a
+            // limit scaled below gravity would stop the path where it is feasible at rest.
+            let shrink = |room: f64| if room > 0.0 { room * sc } else { room };
             let tags = [
                 Some(Constraint::new(Kind::Torque, j, false)),
                 Some(Constraint::new(Kind::Torque, j, true)),
@@ -959,8 +1036,10 @@ fn emit(
                 let e = (2 * i + k) * n + j;
                 let (a, b, c, w) = (pre.ta[e], pre.tb[e], pre.tc[e], pre.tv[e]);
                 let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
+                // The room for `a u + b x` (and the viscous term) over each side.
+                let (rh, rl) = (shrink(t.upper[j] - c - fu), -shrink(c + fl - t.lower[j]));
                 if w == 0.0 || y0.is_empty() {
-                    band(k, a, b, lo - c - fl, hi - c - fu, tags);
+                    band(k, a, b, rl, rh, tags);
                     continue;
                 }
                 // Linear bounds of w √y: `up.0 y + up.1` above, `dn.0 y + dn.1` below.
@@ -975,8 +1054,8 @@ fn emit(
                 } else {
                     (chord, tangent(y0[2 * i + k]))
                 };
-                band(k, a, b + up.0, -inf, hi - c - up.1 - fu, tags);
-                band(k, a, b + dn.0, lo - c - dn.1 - fl, inf, tags);
+                band(k, a, b + up.0, -inf, rh - up.1, tags);
+                band(k, a, b + dn.0, rl - dn.1, inf, tags);
             }
         }
     }
@@ -1679,7 +1758,8 @@ pub fn parameterize(
                 let r = (i * n..(i + 1) * n, i * n..(i + 1) * n);
                 tlo[r.0.clone()].fill(f64::INFINITY);
                 thi[r.1.clone()].fill(f64::NEG_INFINITY);
-                let r = bound::certify_torque(&pre, t, w, i, x0, u, &mut tlo[r.0], &mut thi[r.1]);
+                let r =
+                    bound::certify_torque(&pre, t, w, i, x0, u, &mut tlo[r.0], &mut thi[r.1], None);
                 if r > 1.0 + CERT_TOL {
                     worst = worst.max(r);
                 }
@@ -1701,12 +1781,6 @@ pub fn parameterize(
                     .map(|j| (0..m).fold(init, |acc, i| f(acc, v[i * n + j])))
                     .collect()
             };
-            let torque_peak = limits.torque.as_ref().map(|_| {
-                (
-                    fold(&tlo, f64::INFINITY, f64::min),
-                    fold(&thi, f64::NEG_INFINITY, f64::max),
-                )
-            });
             let tcp_peak = limits
                 .tcp_speed
                 .as_ref()
@@ -1720,9 +1794,30 @@ pub fn parameterize(
                 sol,
                 round,
                 [fold(&vpk, 0.0, f64::max), fold(&apk, 0.0, f64::max)],
-                torque_peak,
                 tcp_peak,
-            );
+            )
+            .map(|mut p| {
+                // The torque range is narrowed towards the true one on first request (it
+                // costs about as much as the certificate itself, and a result holds without it).
+                if let (Some(t), Some(enc)) = (&limits.torque, tw.take()) {
+                    let mut pre = pre;
+                    for v in [&mut pre.d1, &mut pre.d2, &mut pre.gain, &mut pre.amargin] {
+                        *v = Vec::new();
+                    }
+                    pre.cap = Vec::new();
+                    pre.cap_tag = Vec::new();
+                    p.torque_peak = Some(TorqueRange::new(RangeWork {
+                        x: p.x.clone(),
+                        u: p.u.clone(),
+                        pre,
+                        torque: t.clone(),
+                        enc,
+                        tlo,
+                        thi,
+                    }));
+                }
+                p
+            });
         }
         for &(i, r) in &bad {
             if !r.is_finite() {
@@ -1774,7 +1869,6 @@ fn finish(
     sol: Solved,
     rounds: usize,
     [velocity_peak, acceleration_peak]: [Vec<f64>; 2],
-    torque_peak: Option<(Vec<f64>, Vec<f64>)>,
     tcp_peak: Option<f64>,
 ) -> Result<Parameterization> {
     let n = pre.intervals();
@@ -1829,7 +1923,7 @@ fn finish(
         rounds,
         velocity_peak,
         acceleration_peak,
-        torque_peak,
+        torque_peak: None,
         tcp_peak,
     })
 }
