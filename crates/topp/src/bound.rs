@@ -290,7 +290,15 @@ impl Enclosures {
             .work
             .get_or_insert_with(|| crate::dynamics::Work::new(&self.model));
         let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for p in 0..=k {
+        // The ends are the grid points' decomposition (interval i's own ends).
+        for (p, e) in [(0, 2 * i), (k, 2 * i + 1)] {
+            let (r, g) = (p * n..(p + 1) * n, e * n..(e + 1) * n);
+            sb.a[r.clone()].copy_from_slice(&pre.ta[g.clone()]);
+            sb.b[r.clone()].copy_from_slice(&pre.tb[g.clone()]);
+            sb.c[r.clone()].copy_from_slice(&pre.tc[g.clone()]);
+            sb.w[r].copy_from_slice(&pre.tv[g]);
+        }
+        for p in 1..k {
             let sg = dl * p as f64 / k as f64;
             for j in 0..n {
                 let c = &pre.local[(i * n + j) * o..(i * n + j + 1) * o];
@@ -320,7 +328,7 @@ impl Enclosures {
                 sb.w[p * n + j] = fv[j] * d1[j];
             }
         }
-        self.points += k + 1;
+        self.points += k - 1;
         if at == u32::MAX {
             self.sub_of[i] = self.subs.len() as u32;
             self.subs.push(sb);
@@ -334,7 +342,9 @@ impl Enclosures {
 
 /// Bounds of joint `j`'s torque (without Coulomb) on interval `i` at `(x0, u)` from its
 /// `sub.k` sub-intervals: on each, the chord of its exact ends plus `(Δ/k)²/8` times the range
-/// of `f''` (the box's enclosure `t`), and the viscous term's excess over its chord.
+/// of `f''` (the box's enclosure `t`), and the viscous term's excess over its chord. Also the
+/// smallest and largest of the values at the points (which the torque reaches, up to rounding):
+/// `[lo, hi, lowest value, highest value]`.
 #[allow(clippy::too_many_arguments)]
 fn sub_bound(
     sub: &Sub,
@@ -345,7 +355,7 @@ fn sub_bound(
     x0: f64,
     u: f64,
     w3: f64,
-) -> (f64, f64) {
+) -> [f64; 4] {
     let k = sub.k;
     let h = dl / k as f64;
     let x_at = |p: usize| (x0 + 2.0 * u * h * p as f64).max(0.0);
@@ -363,6 +373,7 @@ fn sub_bound(
     };
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let (mut xa, mut ea) = (x_at(0), end(0, x_at(0)));
+    let (mut elo, mut ehi) = (ea.0, ea.1);
     for p in 0..k {
         let xb = x_at(p + 1);
         let eb = end(p + 1, xb);
@@ -376,15 +387,17 @@ fn sub_bound(
         };
         hi = hi.max(ea.1.max(eb.1) + up + vhi);
         lo = lo.min(ea.0.min(eb.0) - down + vlo);
+        ehi = ehi.max(eb.1);
+        elo = elo.min(eb.0);
         xa = xb;
         ea = eb;
     }
-    (lo, hi)
+    [lo, hi, elo, ehi]
 }
 
 /// Below this share of a limit a box's curvature margin is taken as it is (the limits of an
 /// interval that exceeds are tightened by it); above, the box is halved first.
-const REFINE: f64 = 2e-5;
+const REFINE: f64 = 2e-4;
 
 /// `Δ²/8` times the range of `f'' = A u + B x + C` over the interval (`x` in `[xa, xb]`).
 fn curvature(t: &[Iv; 9], dl: f64, u: f64, xa: f64, xb: f64) -> Iv {
@@ -539,16 +552,27 @@ pub(crate) fn certify_torque(
             let (sl, sh) = loop {
                 enc.sub(pre, i, k, &fv);
                 let sb = &enc.subs[enc.sub_of[i] as usize];
-                let (sl, sh) = sub_bound(sb, &enc.terms[b * n + j], n, j, dl, x0, u, w3);
-                // Still over where the margin counts (the torque rises between the points
-                // more than the ends foretold): four times as many, up to the most.
-                let k2 = (sb.k * sb.k) as f64;
-                let more = (over_hi && sh + fu > au && up / k2 > REFINE * tu.abs())
-                    || (over_lo && sl + fl < al && down / k2 > REFINE * tl.abs());
-                if !more || sb.k >= MAX_SUB_ALL {
+                let [sl, sh, el, eh] = sub_bound(sb, &enc.terms[b * n + j], n, j, dl, x0, u, w3);
+                // Still over: the points show how far the torque goes. The margin should come
+                // under a quarter of their excess over the limit (the tightening is then
+                // within a quarter of the true one), or half the room they leave.
+                let target = |excess: f64, limit: f64| {
+                    let t = if excess > 0.0 { 0.25 } else { -0.5 } * excess;
+                    t.max(REFINE * limit.abs())
+                };
+                let mut want = 0.0f64;
+                if over_hi && sh + fu > au {
+                    want = want.max((up / target(eh + fu - au, tu)).sqrt());
+                }
+                if over_lo && sl + fl < al {
+                    want = want.max((down / target(al - el - fl, tl)).sqrt());
+                }
+                if want <= sb.k as f64 || sb.k >= MAX_SUB_ALL {
                     break (sl, sh);
                 }
-                k = (4 * sb.k).min(MAX_SUB_ALL);
+                k = (want.ceil() as usize)
+                    .next_power_of_two()
+                    .clamp(2 * sb.k, MAX_SUB_ALL);
             };
             enc.fv = fv;
             break (l.max(sl + fl), h.min(sh + fu));
