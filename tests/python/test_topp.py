@@ -227,6 +227,35 @@ def test_friction_is_respected_when_resampled():
     assert -0.01 < e <= 1e-9, e
 
 
+def test_friction_near_the_torque_limits_solves_every_feasible_scale():
+    # Issue 12: the base joint's Coulomb friction (27.2 N·m backward) nearly fills its limit.
+    # The scales down to 0.85 are feasible (gravity + Coulomb stay inside: at 0.85 within
+    # 0.27 %; slowing the friction-free timing uniformly by 4-256x holds every torque); they
+    # were refused with "the path velocity ... needed at s = ... cannot be reached".
+    robot = soave.Robot.builtin("puma560")
+    s, way, v, a, tau = torque_problem(3, robot)
+    last = 0.0
+    for f in [1.0, 0.98, 0.96, 0.93, 0.9, 0.87, 0.85]:
+        t = (tau + 30) * f
+        r = soave.topp(s, way, v, a, robot=robot, torque=t, friction=True)
+        if r.duration < 100:
+            times = resample(r, 3)
+        else:  # 1 kHz over 566 s is too slow here: 20 000 random times
+            times = np.random.default_rng(5).uniform(0.0, r.duration, 20000)
+        q, qd, qdd = r.eval(times)
+        assert excess(qd, qdd, v, a) <= 1e-9, f
+        e = torque_excess(robot, q, qd, qdd, t)  # every term, friction included
+        assert e <= 1e-9, (f, e)
+        assert r.duration >= last * (1 - 1e-9), (f, r.duration, last)
+        last = r.duration
+    # Past the edge (gravity + Coulomb of joint 0 at 1.06 of its limit at 0.8): the joint, the
+    # terms, the place and the limit.
+    with pytest.raises(soave.InfeasibleError, match=r"joint 0 needs -27\.24 N·m at low speed "
+                       r"\(gravity 0 \+ Coulomb -27\.24\) at s = 0\.99\d+, below its lower "
+                       r"torque limit -25\.70"):
+        soave.topp(s, way, v, a, robot=robot, torque=(tau + 30) * 0.8, friction=True)
+
+
 def test_torque_below_gravity_names_joint_and_place():
     robot = soave.Robot.builtin("puma560")
     s = np.array([0.0, 1.0])

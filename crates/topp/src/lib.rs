@@ -950,9 +950,15 @@ pub(crate) fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
     pre
 }
 
-/// Where the linear bounds of the viscous term touch (`ṡ²` per interval end); empty: leave
-/// the viscous term out.
+/// Where the linear bounds of the viscous term touch, per interval `i` at `TANGENT i ..`: the
+/// tangent points at its two ends (`ṡ²`), the range `[lo, hi]` of `x_{i+1}` over which the
+/// chord at its far end holds (`K_{i+1}`, or `[0, ∞)`: up to the velocity cap), and a second
+/// pair of tangent points for the slow end of `K_i` (0: none; see `refine_tangents`); empty:
+/// leave the viscous term out.
 type Tangent = [f64];
+
+/// Values per interval in a [`Tangent`].
+const TANGENT: usize = 6;
 
 /// The half-planes of interval `i` in `(u, x_i)`, limits scaled by `sc`, without `K_{i+1}`.
 fn halves(pre: &Pre, i: usize, lim: &Limits, sc: f64, y0: &Tangent, out: &mut Vec<Half>) {
@@ -1042,17 +1048,33 @@ fn emit(
                     band(k, a, b, rl, rh, tags);
                     continue;
                 }
-                // Linear bounds of w √y: `up.0 y + up.1` above, `dn.0 y + dn.1` below.
-                let tangent = |y0: f64| (w / (2.0 * y0.sqrt()), 0.5 * w * y0.sqrt());
-                let chord = if cap[k].is_finite() && cap[k] > 0.0 {
-                    (w / cap[k].sqrt(), 0.0)
+                // Linear bounds of w √y: `up.0 y + up.1` above, `dn.0 y + dn.1` below. A
+                // tangent point of 0 stands where `y` is held at 0 (the viscous term is 0).
+                let v = &y0[TANGENT * i..TANGENT * (i + 1)];
+                let tangent = |y0: f64| {
+                    if y0 > 0.0 {
+                        (w / (2.0 * y0.sqrt()), 0.5 * w * y0.sqrt())
+                    } else {
+                        (0.0, 0.0)
+                    }
+                };
+                // The chord over the range `y` keeps to: `[0, cap]`, or at the end `x_{i+1}`
+                // the controllable set `K_{i+1}` where the backward pass has found it.
+                let (l, h) = if k == 0 {
+                    (0.0, cap[0])
+                } else {
+                    (v[2], v[3].min(cap[1]))
+                };
+                let chord = if h.is_finite() && h > 0.0 {
+                    let (rl, rh) = (l.max(0.0).min(h).sqrt(), h.sqrt());
+                    (w / (rl + rh), w * rl * rh / (rl + rh))
                 } else {
                     (0.0, 0.0)
                 };
                 let (up, dn) = if w > 0.0 {
-                    (tangent(y0[2 * i + k]), chord)
+                    (tangent(v[k]), chord)
                 } else {
-                    (chord, tangent(y0[2 * i + k]))
+                    (chord, tangent(v[k]))
                 };
                 band(k, a, b + up.0, -inf, rh - up.1, tags);
                 band(k, a, b + dn.0, rl - dn.1, inf, tags);
@@ -1132,7 +1154,6 @@ fn solve(
     pre: &Pre,
     lim: &Limits,
     sc: &[f64],
-    y0: &Tangent,
     x_start: f64,
     x_end: f64,
     h: &mut Vec<Half>,
@@ -1142,9 +1163,299 @@ fn solve(
     let mut st = Solved::new(n);
     let mut marks = Marks::new(n);
     resolve(
-        pre, lim, sc, y0, x_start, x_end, h, rows, &mut st, &mut marks, true,
+        pre,
+        lim,
+        sc,
+        &mut [],
+        x_start,
+        x_end,
+        h,
+        rows,
+        &mut st,
+        &mut marks,
+        true,
     )?;
     Ok(st)
+}
+
+/// The range of `x_i` from which interval `i` reaches `[klo1, khi1]` (`K_{i+1}`), `None`:
+/// none.
+#[allow(clippy::too_many_arguments)]
+fn interval_range(
+    pre: &Pre,
+    lim: &Limits,
+    sc: f64,
+    y0: &Tangent,
+    i: usize,
+    klo1: f64,
+    khi1: f64,
+    h: &mut Vec<Half>,
+    rows: &mut Rows,
+) -> Option<(f64, f64)> {
+    let dl = pre.s[i + 1] - pre.s[i];
+    rows.clear();
+    emit(pre, i, lim, sc, y0, &mut |a, b, lo, hi, _| {
+        rows.add(a, b, lo, hi);
+    });
+    rows.add(2.0 * dl, 1.0, klo1, khi1);
+    rows.range().unwrap_or_else(|()| {
+        halves(pre, i, lim, sc, y0, h);
+        h.push(Half {
+            a: 2.0 * dl,
+            b: 1.0,
+            c: khi1,
+            tag: None,
+        });
+        h.push(Half {
+            a: -2.0 * dl,
+            b: -1.0,
+            c: -klo1,
+            tag: None,
+        });
+        x_range_pairs(h)
+    })
+}
+
+/// The viscous bounds of interval `i` where the solution can be, and `K_i` with them. The
+/// tangent at the far end moves into `K_{i+1}` (closer to every point there, it bounds the
+/// term more tightly on all of it), the chord there spans `K_{i+1}` (held by its row); the
+/// near end's tangent starts from the same place and then moves into the `K_i` found, which
+/// only tightens its bound on `K_i`: every point of it still reaches `K_{i+1}`. Where the
+/// slow end of `K_i` comes out raised, a second set touching at the slow end of `K_{i+1}`
+/// (slots 4, 5) is tried, and `K_i` is the union of the two ranges where they overlap.
+#[allow(clippy::too_many_arguments)]
+fn refine_tangents(
+    pre: &Pre,
+    lim: &Limits,
+    sc: f64,
+    y0: &mut Tangent,
+    i: usize,
+    klo1: f64,
+    khi1: f64,
+    h: &mut Vec<Half>,
+    rows: &mut Rows,
+) -> Option<(f64, f64)> {
+    let at = TANGENT * i;
+    let into = |y0: &mut Tangent, slot: usize, r: Option<(f64, f64)>| {
+        if let Some((lo, hi)) = r {
+            if hi > 0.0 {
+                y0[at + slot] = y0[at + slot].clamp(lo.max(0.0), hi);
+            }
+        }
+    };
+    // First with the previous solution's points, moved into K_{i+1}.
+    {
+        let v = &mut y0[at..at + TANGENT];
+        v[1] = if khi1 > 0.0 {
+            v[1].clamp(klo1, khi1)
+        } else {
+            0.0
+        };
+        if khi1 > 0.0 {
+            v[0] = v[0].clamp(klo1, khi1);
+        }
+        v[2] = klo1;
+        v[3] = khi1;
+        v[4] = 0.0;
+        v[5] = 0.0;
+    }
+    let a = interval_range(pre, lim, sc, y0, i, klo1, khi1, h, rows);
+    let raised = a.is_none_or(|(lo, _)| lo > 0.0);
+    let low = klo1.max(1e-6 * khi1);
+    if !(raised && khi1 > 0.0 && low < y0[at + 1]) {
+        into(y0, 0, a);
+        return a;
+    }
+    // The second set, computed in slots 0, 1 and kept in 4, 5: touching at the slow end of
+    // the range found (or of K_{i+1}), then at points four times slower while the range
+    // reaches lower and still overlaps the first (the forward pass needs one of the two to
+    // hold at every point of the union).
+    let keep = [y0[at], y0[at + 1]];
+    let overlap = |(al, ah): (f64, f64), (bl, bh): (f64, f64)| {
+        let tol = 1e-12 * ah.max(bh);
+        bl <= ah + tol && al <= bh + tol
+    };
+    let mut best: Option<((f64, f64), [f64; 2])> = None;
+    let mut t = a.map_or(klo1, |(lo, _)| lo).max(low);
+    for _ in 0..8 {
+        y0[at] = t;
+        y0[at + 1] = t.clamp(klo1, khi1);
+        let b = interval_range(pre, lim, sc, y0, i, klo1, khi1, h, rows);
+        into(y0, 0, b);
+        let fits = b.is_some_and(|rb| a.is_none_or(|ra| overlap(ra, rb)));
+        let lower = b.is_some_and(|rb| best.is_none_or(|(r, _)| rb.0 < r.0));
+        if fits && lower {
+            best = Some((b.expect("some"), [y0[at], y0[at + 1]]));
+        } else if best.is_some() {
+            break;
+        }
+        if t <= low {
+            break;
+        }
+        t = (0.25 * t).max(low);
+    }
+    y0[at] = keep[0];
+    y0[at + 1] = keep[1];
+    into(y0, 0, a);
+    match (a, best) {
+        (Some(ra), Some((rb, pts))) => {
+            y0[at + 4] = pts[0];
+            y0[at + 5] = pts[1];
+            Some((ra.0.min(rb.0), ra.1.max(rb.1)))
+        }
+        (None, Some((rb, pts))) => {
+            y0[at] = pts[0];
+            y0[at + 1] = pts[1];
+            Some(rb)
+        }
+        (_, None) => a,
+    }
+}
+
+/// A torque for a message: four significant digits, plain where that reads well.
+fn nm(v: f64) -> String {
+    let a = v.abs();
+    if a < 1e-9 {
+        "0".to_string()
+    } else if (1e-2..1e5).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        format!("{v:.digits$}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// A torque limit of interval `i` (scaled by `sc`) that gravity plus the Coulomb friction
+/// exceed at low speed, where the terms in `u` and `x` vanish: the largest excess, said with
+/// the joint, the two terms, the place and the limit (and where the certificate's tightening
+/// made the difference, that).
+fn low_speed_excess(pre: &Pre, lim: &Limits, sc: f64, i: usize) -> Option<String> {
+    let n = pre.n;
+    let tightened = |whole: f64| {
+        if sc < 1.0 {
+            format!(
+                " (the certificate's tightening of {} by {sc:.6} on this interval, so \
+                 that the torque holds between the grid points; a finer grid needs less)",
+                nm(whole)
+            )
+        } else {
+            String::new()
+        }
+    };
+    let t = lim.torque.as_ref()?;
+    {
+        // (excess over the limit relative to it, message)
+        let mut worst: Option<(f64, String)> = None;
+        for k in 0..2 {
+            for j in 0..n {
+                let e = (2 * i + k) * n + j;
+                let c = pre.tc[e];
+                let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
+                let (hi, lo) = (t.upper[j] * sc, t.lower[j] * sc);
+                let s = pre.s[i + k];
+                for (need, f, lim_v, whole, upper) in [
+                    (c + fu, fu, hi, t.upper[j], true),
+                    (c + fl, fl, lo, t.lower[j], false),
+                ] {
+                    let over = if upper { need - lim_v } else { lim_v - need };
+                    if !(over > 0.0 && lim_v.is_finite()) {
+                        continue;
+                    }
+                    let r = over / lim_v.abs().max(1e-300);
+                    if worst.as_ref().is_some_and(|w| w.0 >= r) {
+                        continue;
+                    }
+                    let side = if upper {
+                        "over its upper"
+                    } else {
+                        "below its lower"
+                    };
+                    let fric = if f == 0.0 {
+                        String::new()
+                    } else {
+                        format!(" + Coulomb {}", nm(f))
+                    };
+                    let (need_s, c_s, lim_s) = (
+                        nm(need),
+                        nm(if c.abs() < 1e-9 * need.abs() { 0.0 } else { c }),
+                        nm(lim_v),
+                    );
+                    let note = if (upper && need <= whole) || (!upper && need >= whole) {
+                        tightened(whole)
+                    } else {
+                        String::new()
+                    };
+                    worst = Some((
+                        r,
+                        format!(
+                            "joint {j} needs {need_s} N·m at low speed (gravity {c_s}{fric}) at \
+                             s = {s:.6}, {side} torque limit {lim_s}{note}"
+                        ),
+                    ));
+                }
+            }
+        }
+        worst.map(|w| w.1)
+    }
+}
+
+/// Why interval `i` admits no `(u, x_i)` at all (with `x_{i+1} ≤ khi1`): a torque limit that
+/// gravity and Coulomb friction exceed at low speed (the first of the ends and joints, by the
+/// largest excess), a limit the certificate tightened (the interval is feasible at the limits
+/// asked for: a finer grid helps), or else the limits without which it would be feasible.
+fn why_empty(
+    pre: &Pre,
+    lim: &Limits,
+    sc: f64,
+    y0: &Tangent,
+    i: usize,
+    khi1: f64,
+    h: &mut Vec<Half>,
+) -> String {
+    let dl = pre.s[i + 1] - pre.s[i];
+    if let Some(msg) = low_speed_excess(pre, lim, sc, i) {
+        return msg;
+    }
+    // The polygon of the interval with the limits scaled by `s`, less its half `skip`.
+    let empty = |s: f64, skip: Option<usize>, h: &mut Vec<Half>| {
+        halves(pre, i, lim, s, y0, h);
+        h.push(Half {
+            a: 2.0 * dl,
+            b: 1.0,
+            c: khi1,
+            tag: None,
+        });
+        if let Some(k) = skip {
+            h.remove(k);
+        }
+        lp(h, 0.0, 1.0).is_none()
+    };
+    if sc < 1.0 && !empty(1.0, None, h) {
+        return format!(
+            "its limits are tightened by {sc:.6} there by the certificate, so that they hold \
+             between the grid points, and so tightened admit no path velocity (at the limits \
+             asked for it is feasible); a finer grid needs less tightening"
+        );
+    }
+    halves(pre, i, lim, sc, y0, h);
+    let count = h.len();
+    let tags: Vec<Option<Constraint>> = h.iter().map(|c| c.tag).collect();
+    let mut essential: Vec<Constraint> = Vec::new();
+    for k in 0..count {
+        if let Some(tag) = tags[k] {
+            if !essential.contains(&tag) && !empty(sc, Some(k), h) {
+                essential.push(tag);
+            }
+        }
+    }
+    if essential.is_empty() {
+        "the limits there together admit no path velocity".to_string()
+    } else {
+        format!(
+            "{} together admit no path velocity there",
+            describe(&essential)
+        )
+    }
 }
 
 /// What changed in a round: the intervals whose limits were tightened (`tight[i] == round`),
@@ -1178,7 +1489,7 @@ fn resolve(
     pre: &Pre,
     lim: &Limits,
     sc: &[f64],
-    y0: &Tangent,
+    y0: &mut Tangent,
     x_start: f64,
     x_end: f64,
     h: &mut Vec<Half>,
@@ -1197,27 +1508,16 @@ fn resolve(
             continue;
         }
         let dl = pre.s[i + 1] - pre.s[i];
-        rows.clear();
-        emit(pre, i, lim, sc[i], y0, &mut |a, b, lo, hi, _| {
-            rows.add(a, b, lo, hi);
-        });
-        rows.add(2.0 * dl, 1.0, klo[i + 1], khi[i + 1]);
-        let range = rows.range().unwrap_or_else(|()| {
-            halves(pre, i, lim, sc[i], y0, h);
-            h.push(Half {
-                a: 2.0 * dl,
-                b: 1.0,
-                c: khi[i + 1],
-                tag: None,
-            });
-            h.push(Half {
-                a: -2.0 * dl,
-                b: -1.0,
-                c: -klo[i + 1],
-                tag: None,
-            });
-            x_range_pairs(h)
-        });
+        // Where this leaves the slow end of `K_i` raised (or nothing), the viscous bounds
+        // touching at the slow end of `K_{i+1}` instead may open it: a tangent at a faster
+        // point overestimates the viscous torque at low speed, which would raise the floor of
+        // `K_i` for nothing. `K_i` is the union of the two where they overlap; the forward
+        // pass uses whichever holds at its `x_i` (`TANGENT` slots 4 and 5, 0: none).
+        let range = if y0.is_empty() {
+            interval_range(pre, lim, sc[i], y0, i, klo[i + 1], khi[i + 1], h, rows)
+        } else {
+            refine_tangents(pre, lim, sc[i], y0, i, klo[i + 1], khi[i + 1], h, rows)
+        };
         let Some((bottom, top)) = range else {
             halves(pre, i, lim, sc[i], y0, h);
             h.push(Half {
@@ -1239,17 +1539,36 @@ fn resolve(
                     ),
                     active(h, u, x),
                 ),
-                None => (
-                    format!(
-                        "no path velocity is admissible on s in [{:.6}, {:.6}]",
+                None => {
+                    return Err(Error::infeasible(format!(
+                        "no path velocity is admissible on s in [{:.6}, {:.6}]: {}{}",
                         pre.s[i],
-                        pre.s[i + 1]
-                    ),
-                    Vec::new(),
-                ),
+                        pre.s[i + 1],
+                        why_empty(pre, lim, sc[i], y0, i, khi[i + 1], h),
+                        gravity_note(pre)
+                    )));
+                }
             };
+            // Where the floor of the speed needed comes from: the first interval after this one
+            // whose controllable set reaches rest, and a torque limit that gravity and Coulomb
+            // friction exceed at low speed there.
+            let mut o = i + 1;
+            while o < n && klo[o + 1] > 0.0 {
+                o += 1;
+            }
+            let origin = (o < n)
+                .then(|| low_speed_excess(pre, lim, sc[o], o))
+                .flatten()
+                .map(|m| {
+                    format!(
+                        "; the motion cannot be slower at s in [{:.6}, {:.6}]: {m}",
+                        pre.s[o],
+                        pre.s[o + 1]
+                    )
+                })
+                .unwrap_or_default();
             return Err(Error::infeasible(format!(
-                "{msg}; limited by {}{}",
+                "{msg}; limited by {}{origin}{}",
                 describe(&tags),
                 gravity_note(pre)
             )));
@@ -1300,22 +1619,39 @@ fn resolve(
         marks.redone.push(i);
         let dl = pre.s[i + 1] - pre.s[i];
         let xi = x[i];
-        let (mut ulo, mut uhi) = (
-            (klo[i + 1] - xi) / (2.0 * dl),
-            (khi[i + 1] - xi) / (2.0 * dl),
-        );
-        emit(pre, i, lim, sc[i], y0, &mut |a, b, lo, hi, _| {
-            if a != 0.0 {
-                let t = 1.0 / a;
-                let (top, bottom) = if a > 0.0 { (hi, lo) } else { (lo, hi) };
-                if top.is_finite() {
-                    uhi = uhi.min((top - b * xi) * t);
+        let u_range = |y0: &Tangent| {
+            let (mut ulo, mut uhi) = (
+                (klo[i + 1] - xi) / (2.0 * dl),
+                (khi[i + 1] - xi) / (2.0 * dl),
+            );
+            emit(pre, i, lim, sc[i], y0, &mut |a, b, lo, hi, _| {
+                if a != 0.0 {
+                    let t = 1.0 / a;
+                    let (top, bottom) = if a > 0.0 { (hi, lo) } else { (lo, hi) };
+                    if top.is_finite() {
+                        uhi = uhi.min((top - b * xi) * t);
+                    }
+                    if bottom.is_finite() {
+                        ulo = ulo.max((bottom - b * xi) * t);
+                    }
                 }
-                if bottom.is_finite() {
-                    ulo = ulo.max((bottom - b * xi) * t);
-                }
+            });
+            (ulo, uhi)
+        };
+        let (mut ulo, mut uhi) = u_range(y0);
+        let at = TANGENT * i;
+        if !y0.is_empty() && y0[at + 4] > 0.0 && uhi < ulo {
+            // The viscous bounds touching at the slow end hold here (see `refine_tangents`).
+            y0.swap(at, at + 4);
+            y0.swap(at + 1, at + 5);
+            let (l2, h2) = u_range(y0);
+            if h2 - l2 > uhi - ulo {
+                (ulo, uhi) = (l2, h2);
+            } else {
+                y0.swap(at, at + 4);
+                y0.swap(at + 1, at + 5);
             }
-        });
+        }
         let ui = if uhi >= ulo { uhi } else { ulo };
         let xn = (xi + 2.0 * dl * ui).clamp(klo[i + 1], khi[i + 1]).max(0.0);
         moved = xn != x[i + 1];
@@ -1699,7 +2035,7 @@ pub fn parameterize(
     let mut rows = Rows::default();
     let mut y0: Vec<f64> = Vec::new();
     if viscous {
-        let first = solve(&pre, limits, &sc, &[], xs, xe, &mut h, &mut rows)?;
+        let first = solve(&pre, limits, &sc, xs, xe, &mut h, &mut rows)?;
         y0 = tangent_points(&first.x);
     }
     // The enclosures between grid points (one set where both limits use the same model).
@@ -1730,9 +2066,26 @@ pub fn parameterize(
     let mut bad: Vec<(usize, f64)> = Vec::new();
     for round in 1..=MAX_ROUNDS {
         marks.round = round as u32;
-        resolve(
-            &pre, limits, &sc, &y0, xs, xe, &mut h, &mut rows, &mut sol, &mut marks, all,
-        )?;
+        let mut done = resolve(
+            &pre, limits, &sc, &mut y0, xs, xe, &mut h, &mut rows, &mut sol, &mut marks, all,
+        );
+        // The viscous bounds touch where the previous solution went (the first: without the
+        // viscous term, faster); where the motion must be much slower than that, their
+        // overestimate at low speed can close the passes on a feasible problem. Touching
+        // sixteen times slower each time (at most four), the passes see the slow motion.
+        let mut lower = 0;
+        while viscous && lower < 4 && matches!(done, Err(Error::Infeasible { .. })) {
+            lower += 1;
+            let keep = std::mem::take(&mut y0);
+            y0 = tangent_points(&sol_x_or(&keep, m, 16f64.powi(-lower)));
+            done = resolve(
+                &pre, limits, &sc, &mut y0, xs, xe, &mut h, &mut rows, &mut sol, &mut marks, true,
+            );
+            if done.is_err() {
+                y0 = keep;
+            }
+        }
+        done?;
         bad.clear();
         for k in 0..marks.redone.len() {
             let i = marks.redone[k];
@@ -1844,6 +2197,16 @@ pub fn parameterize(
     )))
 }
 
+/// The grid points' `x` that the tangent points `y0` stand for, times `f`.
+fn sol_x_or(y0: &Tangent, m: usize, f: f64) -> Vec<f64> {
+    let mut x = vec![0.0; m + 1];
+    for i in 0..m {
+        x[i] = y0[TANGENT * i] * f;
+        x[i + 1] = y0[TANGENT * i + 1] * f;
+    }
+    x
+}
+
 /// Tangent points of the viscous bounds per interval end from a solution (floored, so that
 /// the tangent's slope stays finite).
 fn tangent_points(x: &[f64]) -> Vec<f64> {
@@ -1851,10 +2214,11 @@ fn tangent_points(x: &[f64]) -> Vec<f64> {
     // A tangent at a tiny x would hold the next solution there (its slope grows as 1/√x).
     let floor = (1e-2 * xmax).max(1e-300);
     let m = x.len() - 1;
-    let mut y = vec![0.0; 2 * m];
+    let mut y = vec![0.0; TANGENT * m];
     for i in 0..m {
-        y[2 * i] = x[i].max(floor);
-        y[2 * i + 1] = x[i + 1].max(floor);
+        y[TANGENT * i] = x[i].max(floor);
+        y[TANGENT * i + 1] = x[i + 1].max(floor);
+        y[TANGENT * i + 3] = f64::INFINITY;
     }
     y
 }

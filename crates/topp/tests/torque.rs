@@ -268,3 +268,158 @@ fn degenerate_paths_with_torque_and_tool_speed_give_a_result_or_a_clear_error() 
     let e = parameterize(&spline(&still), &lim, &o).unwrap_err();
     assert!(e.to_string().contains("unbounded"), "{e}");
 }
+
+/// Issue 12 (friction): a PUMA 560 spline whose base joint's Coulomb friction (27.2 N·m when
+/// moving backward) nearly fills its torque limit. The viscous term's linear bounds touch
+/// where the previous solution went (the first from a solve without it, 30-60 % faster): their
+/// overestimate at low speed closed the backward pass on feasible problems ("the path velocity
+/// ... needed at s = ... cannot be reached"). Every scale of the limits whose gravity and
+/// Coulomb friction stay inside must solve, hold every limit resampled (torque by the RNEA
+/// with friction) and be no faster than a looser scale; past it the error names the joint,
+/// the Coulomb friction and the limit.
+#[test]
+fn friction_near_the_torque_limits_solves_every_feasible_scale_and_names_the_infeasible_one() {
+    let m = builtin("puma560").unwrap();
+    let n = m.dof();
+    let mut rng = ChaCha8Rng::seed_from_u64(1012);
+    let path = random_path(&mut rng, n, 7, 1.2);
+    let mut d = m.data();
+    let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    // Gravity plus Coulomb friction along the path, per joint and side (the low-speed need).
+    let (mut need_hi, mut need_lo) = (vec![0.0f64; n], vec![0.0f64; n]);
+    for k in 0..=2000 {
+        let s = k as f64 / 2000.0;
+        path.eval_into(s, &mut q, &mut d1, &mut d2);
+        let g = soave_robot::gravity_torques(&m, &mut d, &q)
+            .unwrap()
+            .to_vec();
+        for j in 0..n {
+            let c = g[j] + m.joints()[j].friction.coulomb(d1[j]);
+            need_hi[j] = need_hi[j].max(c);
+            need_lo[j] = need_lo[j].min(c);
+        }
+    }
+    let effort = m.effort_limits();
+    let tau: Vec<f64> = (0..n)
+        .map(|j| need_hi[j].max(-need_lo[j]) + 0.08 * effort[j].min(60.0))
+        .collect();
+    let v: Vec<f64> = (0..n).map(|_| rng.random_range(1.0..3.0)).collect();
+    let a: Vec<f64> = (0..n).map(|_| rng.random_range(5.0..20.0)).collect();
+    let solve = |f: f64| {
+        let hi: Vec<f64> = tau.iter().map(|t| t * f).collect();
+        let lo: Vec<f64> = hi.iter().map(|h| -h).collect();
+        let lim = Limits::symmetric(&v, &a)
+            .unwrap()
+            .with_torque(Torque::new(m.clone(), &lo, &hi, true).unwrap());
+        (parameterize(&path, &lim, &Options::default()), lo, hi)
+    };
+    // The scale at which gravity plus Coulomb friction meets a limit.
+    let edge = (0..n)
+        .map(|j| need_hi[j].max(-need_lo[j]) / tau[j])
+        .fold(0.0f64, f64::max);
+    assert!(edge > 0.8 && edge < 0.97, "edge {edge}");
+    let mut last = 0.0f64;
+    let mut solved = 0;
+    for f in [1.0, 0.98, 0.96, 0.94, 0.92, 0.9] {
+        if f <= edge * 1.01 {
+            break;
+        }
+        let (p, lo, hi) = solve(f);
+        let p = p.unwrap_or_else(|e| panic!("scale {f} (gravity + Coulomb at {edge:.4}): {e}"));
+        let ts = times(&p, &mut rng);
+        let (worst, _) = torque_excess(&p, &m, &lo, &hi, &ts);
+        assert!(worst <= 1e-9, "scale {f}: torque excess {worst:e}");
+        let (mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n]);
+        for &t in &ts {
+            p.eval_into(t, &mut q, &mut qd, &mut qdd);
+            for j in 0..n {
+                assert!(
+                    qd[j].abs() <= v[j] * (1.0 + 1e-9),
+                    "scale {f}: velocity at t = {t}"
+                );
+                assert!(
+                    qdd[j].abs() <= a[j] * (1.0 + 1e-9),
+                    "scale {f}: acceleration at {t}"
+                );
+            }
+        }
+        assert!(
+            p.duration() >= last * (1.0 - 1e-9),
+            "scale {f}: {} s, faster than {last} s at a looser scale",
+            p.duration()
+        );
+        println!("scale {f}: {:.6} s in {} rounds", p.duration(), p.rounds());
+        last = p.duration();
+        solved += 1;
+    }
+    assert!(solved >= 3, "only {solved} scales above the edge {edge:.4}");
+    let (e, _, _) = solve(edge * 0.97);
+    let msg = e.unwrap_err().to_string();
+    assert!(
+        msg.contains("needs") && msg.contains("Coulomb") && msg.contains("torque limit"),
+        "{msg}"
+    );
+    assert!(!msg.contains("geometry"), "{msg}");
+    println!("{msg}");
+}
+
+/// Issue 12 (diagnostics): a torque limit that gravity alone holds but gravity plus Coulomb
+/// friction exceeds at the end of the path (the shoulder of a PUMA 560 coming to rest with
+/// its arm out, its limit at 0.9 of the need) names the joint, the two terms, the place and
+/// the limit, not "the path's geometry"; at 1.05 of the need the same move is timed.
+#[test]
+fn gravity_plus_coulomb_over_a_torque_limit_names_the_joint_the_terms_and_the_limit() {
+    let m = builtin("puma560").unwrap();
+    let mut d = m.data();
+    let rest = [0.0; 6];
+    let g = soave_robot::gravity_torques(&m, &mut d, &rest).unwrap()[1];
+    // Move the shoulder so that its Coulomb friction adds to gravity on the way in.
+    let dir = g.signum();
+    let way = vec![
+        vec![0.3, 0.0],
+        vec![-0.5 * dir, 0.0],
+        vec![0.0, 0.0],
+        vec![0.0, 0.0],
+        vec![0.0, 0.0],
+        vec![0.0, 0.0],
+    ];
+    let path = spline(&way);
+    let need = g + m.joints()[1].friction.coulomb(dir);
+    assert!(need.abs() > g.abs() * 1.1, "{need} {g}");
+    let limits = |k: f64| {
+        let mut hi = m.effort_limits();
+        let mut lo: Vec<f64> = hi.iter().map(|h| -h).collect();
+        if dir > 0.0 {
+            hi[1] = k * need;
+        } else {
+            lo[1] = k * need;
+        }
+        Limits::symmetric(&[2.0; 6], &[5.0; 6])
+            .unwrap()
+            .with_torque(Torque::new(m.clone(), &lo, &hi, true).unwrap())
+    };
+    let e = parameterize(&path, &limits(0.9), &Options::default()).unwrap_err();
+    let msg = e.to_string();
+    assert!(matches!(e, Error::Infeasible { .. }), "{msg}");
+    let side = if dir > 0.0 {
+        "over its upper"
+    } else {
+        "below its lower"
+    };
+    let expect = format!("joint 1 needs {:.2}", need);
+    assert!(msg.contains(&expect), "{msg} ({expect})");
+    assert!(msg.contains("Coulomb") && msg.contains(side), "{msg}");
+    assert!(
+        msg.contains("at s = 0.99") || msg.contains("at s = 1.0"),
+        "{msg}"
+    );
+    assert!(!msg.contains("geometry"), "{msg}");
+    println!("{msg}");
+    let p = parameterize(&path, &limits(1.05), &Options::default()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let ts = times(&p, &mut rng);
+    let lim = limits(1.05);
+    let t = lim.torque.as_ref().unwrap();
+    let (worst, _) = torque_excess(&p, &m, &t.lower, &t.upper, &ts);
+    assert!(worst <= 1e-9, "torque excess {worst:e}");
+}
