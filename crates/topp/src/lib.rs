@@ -1325,78 +1325,56 @@ fn nm(v: f64) -> String {
     }
 }
 
-/// A torque limit of interval `i` (scaled by `sc`) that gravity plus the Coulomb friction
-/// exceed at low speed, where the terms in `u` and `x` vanish: the largest excess, said with
-/// the joint, the two terms, the place and the limit (and where the certificate's tightening
-/// made the difference, that).
-fn low_speed_excess(pre: &Pre, lim: &Limits, sc: f64, i: usize) -> Option<String> {
+/// A torque limit of interval `i` that gravity plus the Coulomb friction exceed at low speed,
+/// where the terms in `u` and `x` vanish: the largest excess, said with the joint, the two
+/// terms, the place and the limit. (The certificate's tightening scales only the room a limit
+/// leaves over these two terms, so it never causes this; see `why_empty`.)
+fn low_speed_excess(pre: &Pre, lim: &Limits, i: usize) -> Option<String> {
     let n = pre.n;
-    let tightened = |whole: f64| {
-        if sc < 1.0 {
-            format!(
-                " (the certificate's tightening of {} by {sc:.6} on this interval, so \
-                 that the torque holds between the grid points; a finer grid needs less)",
-                nm(whole)
-            )
-        } else {
-            String::new()
-        }
-    };
     let t = lim.torque.as_ref()?;
-    {
-        // (excess over the limit relative to it, message)
-        let mut worst: Option<(f64, String)> = None;
-        for k in 0..2 {
-            for j in 0..n {
-                let e = (2 * i + k) * n + j;
-                let c = pre.tc[e];
-                let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
-                let (hi, lo) = (t.upper[j] * sc, t.lower[j] * sc);
-                let s = pre.s[i + k];
-                for (need, f, lim_v, whole, upper) in [
-                    (c + fu, fu, hi, t.upper[j], true),
-                    (c + fl, fl, lo, t.lower[j], false),
-                ] {
-                    let over = if upper { need - lim_v } else { lim_v - need };
-                    if !(over > 0.0 && lim_v.is_finite()) {
-                        continue;
-                    }
-                    let r = over / lim_v.abs().max(1e-300);
-                    if worst.as_ref().is_some_and(|w| w.0 >= r) {
-                        continue;
-                    }
-                    let side = if upper {
-                        "over its upper"
-                    } else {
-                        "below its lower"
-                    };
-                    let fric = if f == 0.0 {
-                        String::new()
-                    } else {
-                        format!(" + Coulomb {}", nm(f))
-                    };
-                    let (need_s, c_s, lim_s) = (
-                        nm(need),
-                        nm(if c.abs() < 1e-9 * need.abs() { 0.0 } else { c }),
-                        nm(lim_v),
-                    );
-                    let note = if (upper && need <= whole) || (!upper && need >= whole) {
-                        tightened(whole)
-                    } else {
-                        String::new()
-                    };
-                    worst = Some((
-                        r,
-                        format!(
-                            "joint {j} needs {need_s} N·m at low speed (gravity {c_s}{fric}) at \
-                             s = {s:.6}, {side} torque limit {lim_s}{note}"
-                        ),
-                    ));
+    // (excess over the limit relative to it, message)
+    let mut worst: Option<(f64, String)> = None;
+    for k in 0..2 {
+        for j in 0..n {
+            let c = pre.tc[(2 * i + k) * n + j];
+            let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
+            for (need, f, limit, upper) in [
+                (c + fu, fu, t.upper[j], true),
+                (c + fl, fl, t.lower[j], false),
+            ] {
+                let over = if upper { need - limit } else { limit - need };
+                if !(over > 0.0 && limit.is_finite()) {
+                    continue;
                 }
+                let r = over / limit.abs().max(1e-300);
+                if worst.as_ref().is_some_and(|w| w.0 >= r) {
+                    continue;
+                }
+                let side = if upper {
+                    "over its upper"
+                } else {
+                    "below its lower"
+                };
+                let fric = if f == 0.0 {
+                    String::new()
+                } else {
+                    format!(" + Coulomb {}", nm(f))
+                };
+                let grav = nm(if c.abs() < 1e-9 * need.abs() { 0.0 } else { c });
+                worst = Some((
+                    r,
+                    format!(
+                        "joint {j} needs {} N·m at low speed (gravity {grav}{fric}) at s = {:.6}, \
+                         {side} torque limit {}",
+                        nm(need),
+                        pre.s[i + k],
+                        nm(limit)
+                    ),
+                ));
             }
         }
-        worst.map(|w| w.1)
     }
+    worst.map(|w| w.1)
 }
 
 /// Why interval `i` admits no `(u, x_i)` at all (with `x_{i+1} ≤ khi1`): a torque limit that
@@ -1413,7 +1391,7 @@ fn why_empty(
     h: &mut Vec<Half>,
 ) -> String {
     let dl = pre.s[i + 1] - pre.s[i];
-    if let Some(msg) = low_speed_excess(pre, lim, sc, i) {
+    if let Some(msg) = low_speed_excess(pre, lim, i) {
         return msg;
     }
     // The polygon of the interval with the limits scaled by `s`, less its half `skip`.
@@ -1557,7 +1535,7 @@ fn resolve(
                 o += 1;
             }
             let origin = (o < n)
-                .then(|| low_speed_excess(pre, lim, sc[o], o))
+                .then(|| low_speed_excess(pre, lim, o))
                 .flatten()
                 .map(|m| {
                     format!(
