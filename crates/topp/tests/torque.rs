@@ -320,9 +320,11 @@ fn friction_near_the_torque_limits_solves_every_feasible_scale_and_names_the_inf
     assert!(edge > 0.8 && edge < 0.97, "edge {edge}");
     let mut last = 0.0f64;
     let mut solved = 0;
-    for f in [1.0, 0.98, 0.96, 0.94, 0.92, 0.9] {
-        if f <= edge * 1.01 {
-            break;
+    // Down to 1.003 of the edge, where the viscous term may take only 0.3 % of the limit and the
+    // motion is many times slower than the friction-free one.
+    for f in [1.0, 0.98, 0.96, 0.94, 0.92, 0.9, edge * 1.01, edge * 1.003] {
+        if f <= edge {
+            continue;
         }
         let (p, lo, hi) = solve(f);
         let p = p.unwrap_or_else(|e| panic!("scale {f} (gravity + Coulomb at {edge:.4}): {e}"));
@@ -352,7 +354,7 @@ fn friction_near_the_torque_limits_solves_every_feasible_scale_and_names_the_inf
         last = p.duration();
         solved += 1;
     }
-    assert!(solved >= 3, "only {solved} scales above the edge {edge:.4}");
+    assert!(solved >= 5, "only {solved} scales above the edge {edge:.4}");
     let (e, _, _) = solve(edge * 0.97);
     let msg = e.unwrap_err().to_string();
     assert!(
