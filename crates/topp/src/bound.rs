@@ -440,9 +440,69 @@ fn third(pre: &Pre, i: usize, j: usize, dc: &mut Vec<f64>, roots: &mut Vec<f64>)
     range(&d3, pre.s[i + 1] - pre.s[i], dc, roots).mag()
 }
 
+/// The sub-interval bound of joint `j`'s torque on interval `i` (box `b`, `k` sub-intervals to
+/// start with), grown while the bound still exceeds where its margin counts: `(lo, hi)`
+/// without Coulomb. Out of line: only the intervals near a limit come here.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn refine(
+    pre: &Pre,
+    torque: &crate::Torque,
+    enc: &mut Enclosures,
+    [i, j, b, k]: [usize; 4],
+    [dl, x0, u, w3]: [f64; 4],
+    [up, down, au, al, fu, fl]: [f64; 6],
+    [over_hi, over_lo]: [bool; 2],
+) -> (f64, f64) {
+    let n = pre.n;
+    let (tu, tl) = (torque.upper[j], torque.lower[j]);
+    if enc.fv.len() != n {
+        enc.fv = (0..n)
+            .map(|q| {
+                if torque.friction {
+                    torque.model.joints()[q].friction.viscous
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+    }
+    let fv = std::mem::take(&mut enc.fv);
+    let mut k = k.min(MAX_SUB);
+    let (sl, sh) = loop {
+        enc.sub(pre, i, k, &fv);
+        let sb = &enc.subs[enc.sub_of[i] as usize];
+        let [sl, sh, el, eh] = sub_bound(sb, &enc.terms[b * n + j], n, j, dl, x0, u, w3);
+        // Still over: the points show how far the torque goes. The margin should come
+        // under a quarter of their excess over the limit (the tightening is then
+        // within a quarter of the true one), or half the room they leave.
+        let target = |excess: f64, limit: f64| {
+            let t = if excess > 0.0 { 0.25 } else { -0.5 } * excess;
+            t.max(REFINE * limit.abs())
+        };
+        let mut want = 0.0f64;
+        if over_hi && sh + fu > au {
+            want = want.max((up / target(eh + fu - au, tu)).sqrt());
+        }
+        if over_lo && sl + fl < al {
+            want = want.max((down / target(al - el - fl, tl)).sqrt());
+        }
+        if want <= sb.k as f64 || sb.k >= MAX_SUB_ALL {
+            break (sl, sh);
+        }
+        k = (want.ceil() as usize)
+            .next_power_of_two()
+            .clamp(2 * sb.k, MAX_SUB_ALL);
+    };
+    enc.fv = fv;
+    (sl, sh)
+}
+
 /// Bounds of the torque of every joint on interval `i` at `(x_i, u)` into `lo`/`hi` (Coulomb
-/// included), and the worst ratio to the limits (≤ 1 holds). Halves the interval's box while
-/// the curvature margin of a limit that is exceeded is over [`REFINE`] of it.
+/// included), and the worst ratio to the limits (≤ 1 holds; over the room the limit leaves
+/// over gravity and Coulomb where it exceeds). Where the curvature margin of a limit that is
+/// exceeded (or of the aim, where one is given) is over [`REFINE`] of it, the interval is cut
+/// into sub-intervals, or its box halved.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn certify_torque(
     pre: &Pre,
@@ -536,45 +596,15 @@ pub(crate) fn certify_torque(
             if (k > MAX_SUB || (k > SPLIT_SUB && b1 - b0 >= SPLIT_BOX)) && enc.split(i) {
                 continue;
             }
-            if enc.fv.len() != n {
-                enc.fv = (0..n)
-                    .map(|q| {
-                        if torque.friction {
-                            torque.model.joints()[q].friction.viscous
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect();
-            }
-            let fv = std::mem::take(&mut enc.fv);
-            let mut k = k.min(MAX_SUB);
-            let (sl, sh) = loop {
-                enc.sub(pre, i, k, &fv);
-                let sb = &enc.subs[enc.sub_of[i] as usize];
-                let [sl, sh, el, eh] = sub_bound(sb, &enc.terms[b * n + j], n, j, dl, x0, u, w3);
-                // Still over: the points show how far the torque goes. The margin should come
-                // under a quarter of their excess over the limit (the tightening is then
-                // within a quarter of the true one), or half the room they leave.
-                let target = |excess: f64, limit: f64| {
-                    let t = if excess > 0.0 { 0.25 } else { -0.5 } * excess;
-                    t.max(REFINE * limit.abs())
-                };
-                let mut want = 0.0f64;
-                if over_hi && sh + fu > au {
-                    want = want.max((up / target(eh + fu - au, tu)).sqrt());
-                }
-                if over_lo && sl + fl < al {
-                    want = want.max((down / target(al - el - fl, tl)).sqrt());
-                }
-                if want <= sb.k as f64 || sb.k >= MAX_SUB_ALL {
-                    break (sl, sh);
-                }
-                k = (want.ceil() as usize)
-                    .next_power_of_two()
-                    .clamp(2 * sb.k, MAX_SUB_ALL);
-            };
-            enc.fv = fv;
+            let (sl, sh) = refine(
+                pre,
+                torque,
+                enc,
+                [i, j, b, k],
+                [dl, x0, u, w3],
+                [up, down, au, al, fu, fl],
+                [over_hi, over_lo],
+            );
             break (l.max(sl + fl), h.min(sh + fu));
         };
         lo[j] = lo[j].min(l);
