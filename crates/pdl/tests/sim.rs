@@ -1356,24 +1356,23 @@ fn time_optimal_beats_uniform_scaling_where_the_torque_binds() {
     eprintln!("uniform {:.6} s, TOPP {:.6} s", u.end, t.end);
     assert!(t.end < 0.97 * u.end, "TOPP {} vs uniform {}", t.end, u.end);
     let used = arm.time_optimal_use().unwrap();
-    // back home, TOPP's sound friction bounds make it slower than the uniform timing (6.83
-    // against 6.42 s when measured): that move keeps the uniform one
-    assert_eq!((used.moves, used.moves_optimal), (2, 1), "{used:?}");
+    // back home TOPP is faster too (5.374 against 6.419 s when measured, since the viscous
+    // bounds follow the controllable sets): both moves run TOPP's timing
+    assert_eq!((used.moves, used.moves_optimal), (2, 2), "{used:?}");
     let back_uniform = used.duration_uniform - u.end;
     let back_topp = used.duration_topp - t.end;
     eprintln!("back home: uniform {back_uniform:.6} s, TOPP {back_topp:.6} s");
-    assert!(back_topp > back_uniform, "{used:?}");
-    assert!(close(back.end - back.start, back_uniform, 1e-9), "{used:?}");
+    assert!(back_topp < 0.9 * back_uniform, "{used:?}");
+    assert!(close(back.end - back.start, back_topp, 1e-9), "{used:?}");
     assert!(
-        close(used.duration_optimal, t.end + back_uniform, 1e-9),
+        close(used.duration_optimal, used.duration_topp, 1e-9),
         "{used:?}"
     );
-    assert!(close(used.saved, u.end - t.end, 1e-9), "{used:?}");
-    assert!(close(
-        used.duration_uniform - used.duration_optimal,
-        used.saved,
-        1e-12
-    ));
+    assert!(
+        close(used.saved, used.duration_uniform - used.duration_topp, 1e-9),
+        "{used:?}"
+    );
+    assert!(used.saved > (u.end - t.end) + 0.9 * (back_uniform - back_topp));
     let rec = arm.finish().unwrap();
     // the final plan keeps the times given while queueing, and no limit is exceeded
     assert!(
