@@ -21,7 +21,7 @@
 //! kept where it is the smaller (without viscous friction). The enclosures do not depend on
 //! the timing: they are
 //! computed once per path, on first use, over boxes that start as whole path pieces (halves of
-//! short ones) and are halved, where an interval that exceeds a limit has a curvature margin
+//! short ones) and are cut (a box of `len` intervals into about `√len`), where an interval that exceeds a limit has a curvature margin
 //! over 2e-5 of it, down to single intervals; a smaller margin is taken as it is (the
 //! interval's limits are then tightened by the excess, as for any limit).
 //!
@@ -100,16 +100,16 @@ struct Sub {
     w: Vec<f64>,
 }
 
-/// The most sub-intervals of one grid interval before its box is halved instead (the
+/// The most sub-intervals of one grid interval before its box is cut instead (the
 /// curvature margin falls as `1/k²`), and the most of all, where the box is one interval and
 /// the bound still exceeds a limit it is expected to hold (at rest under gravity near a
 /// limit, on a long interval of a coarse grid).
 const MAX_SUB: usize = 64;
 const MAX_SUB_ALL: usize = 1024;
-/// A box of at least `SPLIT_BOX` intervals is halved rather than an interval of it cut into
-/// more than `SPLIT_SUB` sub-intervals (a box's jets cost about as much as 15 point
-/// decompositions, and a box's enclosure narrows about in proportion to its length).
-const SPLIT_SUB: usize = 4;
+/// A box of at least `SPLIT_BOX` intervals is cut rather than an interval of it cut into
+/// more than `SPLIT_SUB` sub-intervals (a box's jets cost about as much as 18 point
+/// decompositions, and a box's enclosure narrows much faster than its length).
+const SPLIT_SUB: usize = 2;
 const SPLIT_BOX: usize = 8;
 
 /// The exact range of the polynomial `c` (ascending) over `[0, l]`: its ends and the roots of
@@ -253,17 +253,25 @@ impl Enclosures {
         }
     }
 
-    /// Halves the box of interval `i` (false when it is a single interval already).
+    /// Cuts the box of interval `i`, of `len` intervals, into about `√len` boxes of about
+    /// `√len` intervals (halves where `len < 7`; false when it is a single interval already).
+    /// A box's enclosure widens much faster than the box: on a PUMA 560 spline, boxes of a
+    /// seventh of a piece bound `a'' + 4 b'` and `b''` about 20 and 40 times closer to their
+    /// true largest magnitudes than the whole piece's box, so one cut into many spares the
+    /// rounds of halving (each a jet evaluation per half) down to where the bound holds.
     fn split(&mut self, i: usize) -> bool {
         let b = self.of[i] as usize;
         let (i0, i1) = self.span[b];
-        if i1 - i0 <= 1 {
+        let len = i1 - i0;
+        if len <= 1 {
             return false;
         }
-        let mid = i0 + (i1 - i0) / 2;
-        self.span[b] = (i0, mid);
+        let k = ((len as f64).sqrt().round() as usize).clamp(2, len);
+        self.span[b] = (i0, i0 + len / k);
         self.done[b] = false;
-        self.push(mid, i1);
+        for p in 1..k {
+            self.push(i0 + len * p / k, i0 + len * (p + 1) / k);
+        }
         true
     }
 
@@ -396,7 +404,7 @@ fn sub_bound(
 }
 
 /// Below this share of a limit a box's curvature margin is taken as it is (the limits of an
-/// interval that exceeds are tightened by it); above, the box is halved first.
+/// interval that exceeds are tightened by it); above, the box is cut first.
 const REFINE: f64 = 2e-4;
 
 /// `Δ²/8` times the range of `f'' = A u + B x + C` over the interval (`x` in `[xa, xb]`).
@@ -502,7 +510,7 @@ fn refine(
 /// included), and the worst ratio to the limits (≤ 1 holds; over the room the limit leaves
 /// over gravity and Coulomb where it exceeds). Where the curvature margin of a limit that is
 /// exceeded (or of the aim, where one is given) is over [`REFINE`] of it, the interval is cut
-/// into sub-intervals, or its box halved.
+/// into sub-intervals, or its box cut.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn certify_torque(
     pre: &Pre,
