@@ -445,6 +445,14 @@ def test_jerk_errors_name_the_parameter_the_value_and_what_is_allowed():
         soave.topp(s, way, v, a, jerk=[1.0, 2.0])
     with pytest.raises(soave.InvalidInputError, match="invalid jerk_min\\[0\\] = 3: a jerk limit < 0"):
         soave.topp(s, way, v, a, jerk=5.0, jerk_min=3.0)
+    # absurd magnitudes are refused at once (they used to give 1e19 s motions, an internal
+    # error or a search of minutes); a column view is read like a contiguous array
+    with pytest.raises(soave.InvalidInputError, match="invalid jerk\\[0\\] = .*at most 1e9"):
+        soave.topp(s, way, v, a, jerk=1e300)
+    with pytest.raises(soave.InvalidInputError, match="smoothing window"):
+        soave.topp(s, way, v, a, jerk=1e-300)
+    col = np.full((dof, 3), 50.0)[:, 1]
+    assert soave.topp(s, way, v, a, jerk=col).duration == soave.topp(s, way, v, a, jerk=np.full(dof, 50.0)).duration
     with pytest.raises(soave.InvalidInputError, match="jerk_min: given without jerk"):
         soave.topp(s, way, v, a, jerk_min=-3.0)
     with pytest.raises(soave.InvalidInputError, match="invalid start_speed = 0.5: 0 with a jerk limit"):

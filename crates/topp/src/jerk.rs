@@ -96,6 +96,11 @@ const DECIDE_DEPTH: u32 = 40;
 /// jerk within `1 - JERK_ROOM` of its limit (the room keeps the certificate from bisecting
 /// deep where the jerk is at its limit; it costs that share of the window).
 const WINDOW_REL: f64 = 1e-5;
+/// The shortest window, relative to the duration of the result it smooths.
+const MIN_WINDOW: f64 = 1e-4;
+/// The longest first guess of the window, relative to that duration: beyond it the jerk limit
+/// is refused as too small for the path.
+const MAX_WINDOW: f64 = 1e6;
 const JERK_ROOM: f64 = 1e-3;
 
 /// Per-joint jerk limits `lower_j ≤ q⃛_j ≤ upper_j` (an infinite one is no limit).
@@ -107,12 +112,24 @@ pub struct Jerk {
     pub upper: Vec<f64>,
 }
 
+/// The largest finite jerk limit [rad/s³ or m/s³ per joint]. Above it the smoothing window falls far below the control
+/// period and the exact pieces lose precision (measured: +0.07 % at 1e10, +0.2 % at 1e13 and
+/// absurd results from 1e20 on a 6 s spline); no arm needs a limit near it.
+pub const MAX_LIMIT: f64 = 1e9;
+
+const LIMIT_RANGE: &str = "a jerk limit > 0 and at most 1e9 (inf for none)";
+
+/// A limit magnitude in `(0, MAX_LIMIT]`, or infinite (none).
+fn ok_limit(x: f64) -> bool {
+    x == f64::INFINITY || (x > 0.0 && x <= MAX_LIMIT)
+}
+
 impl Jerk {
     /// Symmetric limits `|q⃛_j| ≤ limit_j`.
     ///
     /// # Errors
-    /// [`Error::InvalidInput`] for no limits; [`Error::InvalidParameter`] for a limit that is
-    /// not > 0 (or NaN), naming `jerk[j]`.
+    /// [`Error::InvalidInput`] for no limits; [`Error::InvalidParameter`] for a limit outside
+    /// `(0, 1e9]` other than inf (or NaN), naming `jerk[j]`.
     pub fn symmetric(limit: &[f64]) -> Result<Self> {
         if limit.is_empty() {
             return Err(Error::input(
@@ -121,12 +138,8 @@ impl Jerk {
             ));
         }
         for (j, &x) in limit.iter().enumerate() {
-            if x.is_nan() || x <= 0.0 {
-                return Err(Error::invalid(
-                    format!("jerk[{j}]"),
-                    x,
-                    "a jerk limit > 0 (inf for none)",
-                ));
+            if !ok_limit(x) {
+                return Err(Error::invalid(format!("jerk[{j}]"), x, LIMIT_RANGE));
             }
         }
         Ok(Self {
@@ -139,7 +152,8 @@ impl Jerk {
     ///
     /// # Errors
     /// [`Error::InvalidInput`] for vectors of different lengths or empty ones;
-    /// [`Error::InvalidParameter`] for an upper limit that is not > 0 or a lower one not < 0.
+    /// [`Error::InvalidParameter`] for an upper limit outside `(0, 1e9]` or a lower one outside
+    /// `[-1e9, 0)` (infinite ones are none).
     pub fn asymmetric(lower: &[f64], upper: &[f64]) -> Result<Self> {
         if upper.is_empty() {
             return Err(Error::input(
@@ -158,18 +172,18 @@ impl Jerk {
             ));
         }
         for j in 0..upper.len() {
-            if upper[j].is_nan() || upper[j] <= 0.0 {
+            if !ok_limit(upper[j]) {
                 return Err(Error::invalid(
                     format!("jerk_upper[{j}]"),
                     upper[j],
-                    "a jerk limit > 0 (inf for none)",
+                    LIMIT_RANGE,
                 ));
             }
-            if lower[j].is_nan() || lower[j] >= 0.0 {
+            if !ok_limit(-lower[j]) {
                 return Err(Error::invalid(
                     format!("jerk_lower[{j}]"),
                     lower[j],
-                    "a jerk limit < 0 (-inf for none)",
+                    "a jerk limit < 0 and at least -1e9 (-inf for none)",
                 ));
             }
         }
@@ -917,7 +931,14 @@ fn choose_window(
     // The sampled jerk is not monotone in the window (a window as long as a cruise overlaps an
     // acceleration with the deceleration after it): scan up from an eighth of the guess in
     // steps of 10 %, then bisect between the last window that fails and the first that holds.
-    let start = (guess / 8.0).max(floor).max(1e-9 * b.end());
+    if guess / 8.0 > MAX_WINDOW * b.end() {
+        // A window of more than a million times the motion: the limit is far too small for the
+        // path (the search would take as many rounds, each over astronomic spans).
+        return Err(f64::INFINITY);
+    }
+    // A window below 1e-4 of the motion changes the time by less than that, while its short
+    // pieces (S⃛ = Δs̈ / window) lose the precision of the exact evaluation and certificate.
+    let start = (guess / 8.0).max(floor).max(MIN_WINDOW * b.end());
     let mut prev = floor;
     let mut w = start;
     let mut steps = 0;
@@ -1461,6 +1482,27 @@ pub fn parameterize_jerk(
         let bt = BaseTiming::new(&base);
         let win = match choose_window(&bt, s0, path, jerk, floor) {
             Ok(x) => x,
+            Err(geo) if geo.is_infinite() => {
+                let (j, v) = jerk
+                    .upper
+                    .iter()
+                    .zip(&jerk.lower)
+                    .map(|(u, l)| u.min(-l))
+                    .enumerate()
+                    .fold(
+                        (0, f64::INFINITY),
+                        |m, (j, v)| if v < m.1 { (j, v) } else { m },
+                    );
+                return Err(Error::invalid(
+                    format!("jerk[{j}]"),
+                    v,
+                    format!(
+                        "a jerk limit this path can meet: the first estimate of the smoothing \
+                         window is over {MAX_WINDOW:e} times its {:.6} s motion",
+                        base.duration()
+                    ),
+                ));
+            }
             Err(geo) => {
                 // The path's geometry needs more than the jerk limit at this speed: slow down
                 // as a time scaling would (jerk ∝ speed³).

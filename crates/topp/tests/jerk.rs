@@ -585,3 +585,43 @@ fn extreme_jerk_limits_give_a_result_or_a_clear_error_never_nan() {
         }
     }
 }
+
+#[test]
+fn absurd_jerk_limits_are_refused_at_once_and_the_largest_allowed_one_costs_nothing() {
+    // Found by trying the entry point with extreme values: 1e300 failed with an internal
+    // "local_scale[942].factor = 0", 1e18..1e40 gave motions of 3e5..4e19 s where TOPP takes
+    // 6.3 s, and 1e-300 searched for minutes.
+    let path = spline(&[vec![0.0, 1.0, -0.5, 0.8], vec![0.5, -0.5, 1.0, 0.0]]);
+    let lim = Limits::symmetric(&[1.0; 2], &[5.0; 2]).unwrap();
+    for v in [1e10, 1e300, f64::MAX] {
+        match Jerk::symmetric(&[5.0, v]).unwrap_err() {
+            Error::InvalidParameter {
+                name,
+                value,
+                allowed,
+            } => {
+                assert_eq!((name.as_str(), value), ("jerk[1]", v));
+                assert!(allowed.contains("at most 1e9"), "{allowed}");
+            }
+            e => panic!("{e}"),
+        }
+    }
+    assert!(Jerk::asymmetric(&[-1e12, -1.0], &[1.0, 1.0]).is_err());
+    let started = std::time::Instant::now();
+    let tiny = Jerk::symmetric(&[1e-300, 1e-300]).unwrap();
+    let e = parameterize_jerk(&path, &lim, &tiny, &Options::default()).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter { name, .. } if name == "jerk[0]")
+            && e.to_string().contains("smoothing window"),
+        "{e}"
+    );
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "{:?}",
+        started.elapsed()
+    );
+    let top = Jerk::symmetric(&[soave_topp::jerk::MAX_LIMIT; 2]).unwrap();
+    let p = parameterize_jerk(&path, &lim, &top, &Options::default()).unwrap();
+    let rel = p.duration() / p.topp_duration() - 1.0;
+    assert!((0.0..2e-4).contains(&rel), "{rel:e}");
+}
