@@ -21,8 +21,8 @@
 //! The tool-point speed is `|J_v(q) q'| ṡ`, a bound on `x` per grid point.
 
 use crate::error::{Error, Result};
-use soave_robot::nalgebra::{Matrix6xX, Vector3};
-use soave_robot::{jacobian_into, Data, JointKind, Model, Terms, Transform};
+use soave_robot::nalgebra::{Matrix3, Matrix6xX, Vector3};
+use soave_robot::{jacobian_into, Data, JointKind, Model, Terms};
 
 /// Torque limits of a robot model along the path: `lower_j ≤ τ_j ≤ upper_j` with `τ` from the
 /// model's inverse dynamics (gravity, armature, and friction when asked).
@@ -148,32 +148,200 @@ impl TcpSpeed {
     }
 }
 
-/// Work buffers for the model evaluations (allocated once per solve).
+/// A 3×3 matrix by rows.
+type M3 = [[f64; 3]; 3];
+/// A vector of the `a` and `b` passes side by side, `[component][pass]`: the compiler keeps
+/// each component's pair in one SIMD register.
+type Lanes = [[f64; 2]; 3];
+
+/// The constants of one joint for the sweep. Each body gets a frame of its own, turned so that
+/// its joint moves about or along z (a DH frame already is; a URDF frame with another axis is
+/// turned once here): the joint's rotation is then a sine and a cosine, and its torque the z
+/// component of the body force.
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    /// The placement from the parent's turned frame: rotation by rows, and translation.
+    rot: M3,
+    pos: [f64; 3],
+    prismatic: bool,
+    mass: f64,
+    /// Centre of mass, and the mass times it.
+    com: [f64; 3],
+    mc: [f64; 3],
+    /// Inertia about the centre of mass, by rows.
+    inertia: M3,
+    armature: f64,
+}
+
+/// Work buffers for the model evaluations (allocated once per solve) and the model's constants
+/// for the torque sweep.
 pub(crate) struct Work {
     data: Data,
-    poses: Vec<Transform>,
-    /// Per joint and pass (gravity, `a`, `b`): the body force (moment, force).
-    force: Vec<[(Vector3<f64>, Vector3<f64>); 3]>,
+    links: Vec<Link>,
+    /// Gravity in the base frame.
+    g_root: [f64; 3],
+    /// Per joint: the rotation and translation to the parent at the current point.
+    rot: Vec<(M3, [f64; 3])>,
+    /// Per joint: the body moment and force of the `a` and `b` passes.
+    force: Vec<[Lanes; 2]>,
+    /// Per joint: gravity in the body frame.
+    grav: Vec<[f64; 3]>,
     jac: Matrix6xX<f64>,
+}
+
+/// A rotation that takes z to the unit vector `e` (the identity for `e = z`).
+fn turn_to(e: &Vector3<f64>) -> Matrix3<f64> {
+    let z = e.normalize();
+    if z == Vector3::z() {
+        return Matrix3::identity();
+    }
+    if z == -Vector3::z() {
+        return Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0));
+    }
+    // x: perpendicular to z, from the coordinate axis least aligned with it.
+    let pick = if z.x.abs() <= z.y.abs() && z.x.abs() <= z.z.abs() {
+        Vector3::x()
+    } else if z.y.abs() <= z.z.abs() {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let x = pick.cross(&z).normalize();
+    let y = z.cross(&x);
+    Matrix3::from_columns(&[x, y, z])
+}
+
+fn rows(m: &Matrix3<f64>) -> M3 {
+    [
+        [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+        [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+        [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+    ]
 }
 
 impl Work {
     pub(crate) fn new(model: &Model) -> Self {
         let n = model.dof();
+        let mut links = Vec::with_capacity(n);
+        let mut parent = Matrix3::identity();
+        for j in model.joints() {
+            let turn = turn_to(&j.axis);
+            let p = j.placement.rotation.matrix();
+            let rot = parent.transpose() * p * turn;
+            let pos = parent.transpose() * j.placement.translation.vector;
+            let ine = &j.inertial;
+            let com = turn.transpose() * ine.com;
+            let inertia = turn.transpose() * ine.inertia * turn;
+            links.push(Link {
+                rot: rows(&rot),
+                pos: pos.into(),
+                prismatic: j.kind == JointKind::Prismatic,
+                mass: ine.mass,
+                com: com.into(),
+                mc: (com * ine.mass).into(),
+                inertia: rows(&inertia),
+                armature: j.armature,
+            });
+            parent = turn;
+        }
+        let g_root = model.base().rotation.inverse() * model.gravity();
         Self {
             data: model.data(),
-            poses: vec![Transform::identity(); n],
-            force: vec![[(Vector3::zeros(), Vector3::zeros()); 3]; n],
+            links,
+            g_root: g_root.into(),
+            rot: vec![([[0.0; 3]; 3], [0.0; 3]); n],
+            force: vec![[[[0.0; 2]; 3]; 2]; n],
+            grav: vec![[0.0; 3]; n],
             jac: Matrix6xX::zeros(n),
         }
     }
 }
 
+/// `R^T v` for every pass.
+#[inline(always)]
+fn rt_lanes(r: &M3, v: &Lanes) -> Lanes {
+    let mut o = [[0.0; 2]; 3];
+    for (c, oc) in o.iter_mut().enumerate() {
+        for l in 0..2 {
+            oc[l] = r[0][c] * v[0][l] + r[1][c] * v[1][l] + r[2][c] * v[2][l];
+        }
+    }
+    o
+}
+
+/// `R v` for every pass.
+#[inline(always)]
+fn r_lanes(r: &M3, v: &Lanes) -> Lanes {
+    let mut o = [[0.0; 2]; 3];
+    for (c, oc) in o.iter_mut().enumerate() {
+        for l in 0..2 {
+            oc[l] = r[c][0] * v[0][l] + r[c][1] * v[1][l] + r[c][2] * v[2][l];
+        }
+    }
+    o
+}
+
+/// `p × v` for every pass (`p` the same in all).
+#[inline(always)]
+fn cross_lanes(p: &[f64; 3], v: &Lanes) -> Lanes {
+    let mut o = [[0.0; 2]; 3];
+    for l in 0..2 {
+        o[0][l] = p[1] * v[2][l] - p[2] * v[1][l];
+        o[1][l] = p[2] * v[0][l] - p[0] * v[2][l];
+        o[2][l] = p[0] * v[1][l] - p[1] * v[0][l];
+    }
+    o
+}
+
+#[inline(always)]
+fn add_lanes(a: &mut Lanes, b: &Lanes) {
+    for c in 0..3 {
+        for l in 0..2 {
+            a[c][l] += b[c][l];
+        }
+    }
+}
+
+#[inline(always)]
+fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline(always)]
+fn add(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+#[inline(always)]
+fn rt_mul(r: &M3, v: &[f64; 3]) -> [f64; 3] {
+    [
+        r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
+        r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
+        r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
+    ]
+}
+
+#[inline(always)]
+fn mul(r: &M3, v: &[f64; 3]) -> [f64; 3] {
+    [
+        r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
+        r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
+        r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
+    ]
+}
+
 /// The torque decomposition at one point (`a`, `b`, `c` into the slices, from `q`, `q'`,
-/// `q''`) in one sweep: the three Newton–Euler passes (gravity alone; `q̈ = q'`; `q̇ = q'`
-/// with `q̈ = q''`, both without gravity) share the joint transforms, which cost most of an
-/// RNEA. The same recursion as soave-robot's RNEA (rigid bodies and armature), so the same
-/// numbers up to rounding (a unit test compares them).
+/// `q''`) in one sweep that shares the joint transforms, which cost most of an RNEA. `a` and
+/// `b` are two Newton–Euler passes side by side (`q̈ = q'`; `q̇ = q'` with `q̈ = q''`, both
+/// without gravity): their accelerations and forces obey the same recursion, and only the
+/// second has velocities. The gravity torques `c` come from each subtree's mass and first
+/// moment of mass about the joint, summed from the tool inwards. The same mechanics as
+/// soave-robot's RNEA (rigid bodies and armature), in the turned frames of [`Link`], so the
+/// same numbers up to rounding (a unit test compares them).
 #[allow(clippy::too_many_arguments, clippy::many_single_char_names)]
 pub(crate) fn decompose_fused(
     model: &Model,
@@ -185,90 +353,128 @@ pub(crate) fn decompose_fused(
     b: &mut [f64],
     c: &mut [f64],
 ) {
-    let g_root = model.base().rotation.inverse() * model.gravity();
-    let z = Vector3::zeros();
-    // Per pass: angular and linear velocity and acceleration of the parent body.
-    let mut st = [(z, z, z, -g_root), (z, z, z, z), (z, z, z, z)];
-    for (i, j) in model.joints().iter().enumerate() {
-        let l = j.local(q[i]);
-        let rt = l.rotation.inverse();
-        let p = l.translation.vector;
-        let ine = &j.inertial;
-        let com = ine.com;
-        for (k, s) in st.iter_mut().enumerate() {
-            let (w_p, v_p, dw_p, dv_p) = *s;
-            if k < 2 {
-                // The gravity and `a` passes have q̇ = 0: no velocity anywhere, so none of its
-                // terms (half of the work).
-                let qdd = if k == 0 { 0.0 } else { d1[i] };
-                let mut dw = rt * dw_p;
-                let mut dv = rt * (dv_p + dw_p.cross(&p));
-                match j.kind {
-                    JointKind::Revolute => dw += j.axis * qdd,
-                    JointKind::Prismatic => dv += j.axis * qdd,
-                }
-                let lin_a = (dv + dw.cross(&com)) * ine.mass;
-                let ang_a = ine.inertia * dw + com.cross(&lin_a);
-                w.force[i][k] = (ang_a, lin_a);
-                *s = (z, z, dw, dv);
-                continue;
+    let n = model.dof();
+    debug_assert_eq!(w.links.len(), n);
+    // The parent's gravity, angular and linear acceleration per pass, velocities of the `b`
+    // pass.
+    let mut g = w.g_root;
+    let mut dw: Lanes = [[0.0; 2]; 3];
+    let mut dv: Lanes = [[0.0; 2]; 3];
+    let mut om = [0.0; 3];
+    let mut v = [0.0; 3];
+    for i in 0..n {
+        let l = &w.links[i];
+        let (r, t) = if l.prismatic {
+            let p = &l.rot;
+            let t = [
+                l.pos[0] + p[0][2] * q[i],
+                l.pos[1] + p[1][2] * q[i],
+                l.pos[2] + p[2][2] * q[i],
+            ];
+            (l.rot, t)
+        } else {
+            // R = P Rz(q)
+            let (s, co) = q[i].sin_cos();
+            let p = &l.rot;
+            let mut r = *p;
+            for k in 0..3 {
+                r[k][0] = co * p[k][0] + s * p[k][1];
+                r[k][1] = co * p[k][1] - s * p[k][0];
             }
-            let (qd, qdd) = (d1[i], d2[i]);
-            let mut wv = rt * w_p;
-            let mut v = rt * (v_p + w_p.cross(&p));
-            let mut dw = rt * dw_p;
-            let mut dv = rt * (dv_p + dw_p.cross(&p));
-            let s_qd = j.axis * qd;
-            match j.kind {
-                JointKind::Revolute => {
-                    wv += s_qd;
-                    dw += j.axis * qdd + wv.cross(&s_qd);
-                    dv += v.cross(&s_qd);
-                }
-                JointKind::Prismatic => {
-                    v += s_qd;
-                    dv += j.axis * qdd + wv.cross(&s_qd);
-                }
-            }
-            let lin = (v + wv.cross(&com)) * ine.mass;
-            let ang = ine.inertia * wv + com.cross(&lin);
-            let lin_a = (dv + dw.cross(&com)) * ine.mass;
-            let ang_a = ine.inertia * dw + com.cross(&lin_a);
-            w.force[i][k] = (
-                ang_a + wv.cross(&ang) + v.cross(&lin),
-                lin_a + wv.cross(&lin),
-            );
-            *s = (wv, v, dw, dv);
-        }
-        w.poses[i] = l;
-    }
-    for i in (0..model.dof()).rev() {
-        let j = &model.joints()[i];
+            (r, l.pos)
+        };
+        w.rot[i] = (r, t);
+        g = rt_mul(&r, &g);
+        w.grav[i] = g;
+        let (qd, qdd) = (d1[i], d2[i]);
+        let om_n = rt_mul(&r, &om);
+        let v_n = rt_mul(&r, &add(&v, &cross(&om, &t)));
+        let mut dw_n = rt_lanes(&r, &dw);
+        // dv + dω × t
+        let mut x = cross_lanes(&t, &dw);
         for k in 0..3 {
-            let (fm, fl) = w.force[i][k];
-            let mut tau = match j.kind {
-                JointKind::Revolute => j.axis.dot(&fm),
-                JointKind::Prismatic => j.axis.dot(&fl),
-            };
-            match k {
-                0 => c[i] = tau,
-                1 => {
-                    tau += j.armature * d1[i];
-                    a[i] = tau;
-                }
-                _ => {
-                    tau += j.armature * d2[i];
-                    b[i] = tau;
-                }
-            }
-            if i > 0 {
-                let l = &w.poses[i];
-                let fl_p = l.rotation * fl;
-                let fm_p = l.rotation * fm + l.translation.vector.cross(&fl_p);
-                w.force[i - 1][k].0 += fm_p;
-                w.force[i - 1][k].1 += fl_p;
+            for ln in 0..2 {
+                x[k][ln] = dv[k][ln] - x[k][ln];
             }
         }
+        let mut dv_n = rt_lanes(&r, &x);
+        let (om_n, v_n) = if l.prismatic {
+            dv_n[2][0] += qd;
+            dv_n[2][1] += qdd;
+            // ω × (q̇ z)
+            dv_n[0][1] += om_n[1] * qd;
+            dv_n[1][1] -= om_n[0] * qd;
+            (om_n, [v_n[0], v_n[1], v_n[2] + qd])
+        } else {
+            dw_n[2][0] += qd;
+            dw_n[2][1] += qdd;
+            // ω × (q̇ z) and v × (q̇ z)
+            dw_n[0][1] += om_n[1] * qd;
+            dw_n[1][1] -= om_n[0] * qd;
+            dv_n[0][1] += v_n[1] * qd;
+            dv_n[1][1] -= v_n[0] * qd;
+            ([om_n[0], om_n[1], om_n[2] + qd], v_n)
+        };
+        // Body forces: f = m dv + dω × mc, n = I dω + c × f, plus the velocity products of
+        // the `b` pass.
+        let mut f = cross_lanes(&l.mc, &dw_n);
+        for k in 0..3 {
+            for ln in 0..2 {
+                f[k][ln] = l.mass * dv_n[k][ln] - f[k][ln];
+            }
+        }
+        let mut m = r_lanes(&l.inertia, &dw_n);
+        add_lanes(&mut m, &cross_lanes(&l.com, &f));
+        let h_lin = add(
+            &[l.mass * v_n[0], l.mass * v_n[1], l.mass * v_n[2]],
+            &cross(&om_n, &l.mc),
+        );
+        let h_ang = add(&mul(&l.inertia, &om_n), &cross(&l.com, &h_lin));
+        let fl = cross(&om_n, &h_lin);
+        let fm = add(&cross(&om_n, &h_ang), &cross(&v_n, &h_lin));
+        for k in 0..3 {
+            f[k][1] += fl[k];
+            m[k][1] += fm[k];
+        }
+        w.force[i] = [m, f];
+        om = om_n;
+        v = v_n;
+        dw = dw_n;
+        dv = dv_n;
+    }
+    // Backward: the torques, and each body's force moved to its parent. Gravity: the mass
+    // and first moment of mass of the bodies from `i` outwards, in body frame `i`.
+    let mut fm: Lanes = [[0.0; 2]; 3];
+    let mut fl: Lanes = [[0.0; 2]; 3];
+    let mut mass = 0.0;
+    let mut mom = [0.0; 3];
+    for i in (0..n).rev() {
+        let l = &w.links[i];
+        let [mut m, mut f] = w.force[i];
+        add_lanes(&mut m, &fm);
+        add_lanes(&mut f, &fl);
+        mass += l.mass;
+        mom = add(&mom, &l.mc);
+        let g = &w.grav[i];
+        let (tau, tau_g) = if l.prismatic {
+            (f[2], -mass * g[2])
+        } else {
+            // z of mom × (-g)
+            (m[2], mom[1] * g[0] - mom[0] * g[1])
+        };
+        c[i] = tau_g;
+        a[i] = tau[0] + l.armature * d1[i];
+        b[i] = tau[1] + l.armature * d2[i];
+        let (r, t) = &w.rot[i];
+        fl = r_lanes(r, &f);
+        fm = r_lanes(r, &m);
+        add_lanes(&mut fm, &cross_lanes(t, &fl));
+        let mr = mul(r, &mom);
+        mom = [
+            mr[0] + mass * t[0],
+            mr[1] + mass * t[1],
+            mr[2] + mass * t[2],
+        ];
     }
 }
 
@@ -326,7 +532,62 @@ mod tests {
         }
     }
 
-    /// The fused sweep against three calls of soave-robot's RNEA, on the built-in arms.
+    /// A 6-joint URDF arm with masses, tilted and negative axes, rotated origins and a
+    /// prismatic joint: the turned body frames of the sweep differ from the model's here.
+    const TILTED_URDF: &str = r#"<?xml version="1.0"?>
+<robot name="tilted">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0.01 0 0.05" rpy="0.1 0 0"/><mass value="4"/><inertia ixx="0.02" iyy="0.03" izz="0.01" ixy="0.001" ixz="0" iyz="0.002"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0 0.02 0.2"/><mass value="5"/><inertia ixx="0.08" iyy="0.07" izz="0.01" ixy="0" ixz="0.003" iyz="0"/></inertial></link>
+  <link name="l3"><inertial><origin xyz="0.15 0 0.02"/><mass value="3"/><inertia ixx="0.01" iyy="0.03" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l4"><inertial><origin xyz="0.03 0.01 0"/><mass value="1.2"/><inertia ixx="0.002" iyy="0.003" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l5"><inertial><origin xyz="0.02 0 0.01"/><mass value="0.8"/><inertia ixx="0.001" iyy="0.001" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l6"><inertial><origin xyz="0.03 0 0"/><mass value="0.4"/><inertia ixx="0.0005" iyy="0.0006" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tool"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3" rpy="0 0 0.2"/><axis xyz="0 0 -1"/><limit lower="-3" upper="3" effort="50" velocity="2"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.05 0.1 0.1" rpy="0.3 0 0"/><axis xyz="0 1 0.2"/><limit lower="-3" upper="3" effort="50" velocity="2"/></joint>
+  <joint name="j3" type="prismatic"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.4 0 0" rpy="0 0.4 0"/><axis xyz="1 0 0"/><limit lower="-0.2" upper="0.3" effort="50" velocity="0.5"/></joint>
+  <joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/>
+    <origin xyz="0.1 0 0.05" rpy="0 0 -0.5"/><axis xyz="1 0.3 0"/><limit lower="-3" upper="3" effort="50" velocity="2"/></joint>
+  <joint name="j5" type="prismatic"><parent link="l4"/><child link="l5"/>
+    <origin xyz="0.2 0 0" rpy="0.1 0.2 0.3"/><axis xyz="0 0 1"/><limit lower="-0.2" upper="0.2" effort="50" velocity="0.5"/></joint>
+  <joint name="j6" type="revolute"><parent link="l5"/><child link="l6"/>
+    <origin xyz="0 0.08 0.02" rpy="-0.2 0 0"/><axis xyz="0 -1 0"/><limit lower="-3" upper="3" effort="50" velocity="2"/></joint>
+  <joint name="t" type="fixed"><parent link="l6"/><child link="tool"/><origin xyz="0.05 0.02 0.12"/></joint>
+</robot>"#;
+
+    /// The arms of the comparison: the built-in ones (one on a tilted base, with armature), the
+    /// 6R URDF arm of the time-optimal tests and [`TILTED_URDF`] with armature.
+    fn test_arms() -> Vec<Model> {
+        let mut arms: Vec<Model> = ["puma560", "ur5e"]
+            .iter()
+            .map(|n| soave_robot::builtin(n).unwrap())
+            .collect();
+        let mut tilted_base = arms[1].clone();
+        tilted_base
+            .set_base(soave_robot::pose_from_xyz_rpy([0.1, -0.2, 0.3], [0.2, -0.1, 0.4]).unwrap());
+        for (i, j) in tilted_base.joints_mut().iter_mut().enumerate() {
+            j.armature = 0.01 * (i + 1) as f64;
+        }
+        arms.push(tilted_base);
+        let arm6m = include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/python/data/arm6m.urdf"
+        ));
+        arms.push(Model::from_urdf_str(&arm6m.replace("EFFORT1", "150"), None).unwrap());
+        let mut tilted = Model::from_urdf_str(TILTED_URDF, None).unwrap();
+        for (i, j) in tilted.joints_mut().iter_mut().enumerate() {
+            j.armature = 0.02 * (i + 1) as f64;
+        }
+        arms.push(tilted);
+        arms
+    }
+
+    /// The fused sweep against three calls of soave-robot's RNEA, on the arms of
+    /// [`test_arms`].
     #[test]
     fn the_fused_decomposition_matches_three_rnea_calls() {
         let mut state = 3u64;
@@ -336,8 +597,8 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
         };
-        for name in ["puma560", "ur5e"] {
-            let m = soave_robot::builtin(name).unwrap();
+        for m in test_arms() {
+            let name = m.name().to_string();
             let n = m.dof();
             let mut w = Work::new(&m);
             for _ in 0..200 {
