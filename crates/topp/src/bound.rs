@@ -19,11 +19,21 @@
 //! taken exactly from the path's polynomials (their ends and the roots of their derivatives).
 //! The same jets enclose `a`, `b`, `c` themselves over the box, a first-order bound that is
 //! kept where it is the smaller (without viscous friction). The enclosures do not depend on
-//! the timing: they are
-//! computed once per path, on first use, over boxes that start as whole path pieces (halves of
-//! short ones) and are cut (a box of `len` intervals into about `√len`), where an interval that exceeds a limit has a curvature margin
-//! over 2e-5 of it, down to single intervals; a smaller margin is taken as it is (the
-//! interval's limits are then tightened by the excess, as for any limit).
+//! the timing: they are computed once per path, on first use, over boxes that start as whole
+//! path pieces (halves of short ones) and are cut (a box of `len` intervals into about
+//! `√len`) where an interval that exceeds a limit has a curvature margin over [`REFINE`] of
+//! it. The parts of a cut box keep its enclosures (valid, wider) and compute their own only
+//! where one of their intervals needs them; the two are then intersected.
+//!
+//! Where the margin of a whole interval is still too large, the interval is cut into
+//! sub-intervals with exact ends (the float decomposition at interior points, kept for later
+//! rounds): first at its middle, then each sub-interval whose bound is still too loose is
+//! halved again (its margin falls as the square of its length). The points thus gather where
+//! the torque comes near the bound (the top of its bump between the grid points) and stay
+//! few where it lies well inside. A bound is taken where it holds the limit or comes within
+//! a quarter of the excess the points show over it (half the room they leave, at least
+//! [`REFINE`] of it); the interval's limits are then tightened by the excess, as for any
+//! limit.
 //!
 //! The viscous term `w(σ) √x(σ)` (`w = fv q'`) is bounded apart from the smooth part: with
 //! `ℓ_w`, `ℓ_r` the chords of `w` and `r = √x`, `w r = ℓ_w ℓ_r + ℓ_w (r − ℓ_r) + (w − ℓ_w) r`.
@@ -65,8 +75,10 @@ pub(crate) struct Enclosures {
     terms: Vec<[Iv; 9]>,
     /// Per box.
     speed: Vec<[Iv; 3]>,
-    /// Whether a box's jets are computed (they are, on first use).
-    done: Vec<bool>,
+    /// Per box: its enclosures are its own jets' ([`OWN`]), its parent's before a cut
+    /// ([`INHERITED`]: valid, wider; its own are computed only where those do not do), or none
+    /// yet ([`NONE`]; computed on first use).
+    state: Vec<u8>,
     /// The box of each interval.
     of: Vec<u32>,
     pd: PathDynamics<Jet>,
@@ -88,23 +100,35 @@ pub(crate) struct Enclosures {
     pub(crate) points: usize,
     /// The viscous coefficient of each joint (zero without friction), set on first use.
     fv: Vec<f64>,
+    /// `q`, `q'`, `q''` at a sub-interval point.
+    buf: [Vec<f64>; 3],
+    /// The sub-intervals of a bound: `(first point, last point, lo, hi)`.
+    spans: Vec<(usize, usize, f64, f64)>,
 }
 
-/// The float decomposition of one interval at `k + 1` equally spaced points, `[p n + j]`:
-/// `a`, `b`, `c` and the viscous coefficient `fv q'` (zero without friction).
+/// The float decomposition of one interval at some of `k + 1` equally spaced points
+/// (`have`; the two ends always), `[p n + j]`: `a`, `b`, `c` and the viscous coefficient
+/// `fv q'` (zero without friction). The sub-intervals are the spans between consecutive
+/// points that have it: fine only where the bound needs them.
 struct Sub {
     k: usize,
+    have: Vec<bool>,
     a: Vec<f64>,
     b: Vec<f64>,
     c: Vec<f64>,
     w: Vec<f64>,
 }
 
-/// The most sub-intervals of one grid interval before its box is cut instead (the
-/// curvature margin falls as `1/k²`), and the most of all, where the box is one interval and
-/// the bound still exceeds a limit it is expected to hold (at rest under gravity near a
-/// limit, on a long interval of a coarse grid).
+/// The most sub-intervals of one grid interval (of equal length: the estimate from the
+/// whole interval's margin, which falls as `1/k²`) before its box is cut instead, and the
+/// finest of the sub-intervals, `1/MAX_SUB_ALL` of the interval, where the box is one
+/// interval and the bound still exceeds a limit it is expected to hold (at rest under gravity
+/// near a limit, on a long interval of a coarse grid).
 const MAX_SUB: usize = 64;
+/// The states of a box's enclosures (see [`Enclosures::own`]).
+const NONE: u8 = 0;
+const INHERITED: u8 = 1;
+const OWN: u8 = 2;
 const MAX_SUB_ALL: usize = 1024;
 /// A box of at least `SPLIT_BOX` intervals is cut rather than an interval of it cut into
 /// more than `SPLIT_SUB` sub-intervals (a box's jets cost about as much as 18 point
@@ -142,7 +166,7 @@ impl Enclosures {
             span: Vec::new(),
             terms: Vec::new(),
             speed: Vec::new(),
-            done: Vec::new(),
+            state: Vec::new(),
             of: vec![0; m],
             pd: PathDynamics::new(model),
             q: vec![Jet::ZERO; n],
@@ -157,6 +181,8 @@ impl Enclosures {
             work: None,
             points: 0,
             fv: Vec::new(),
+            buf: Default::default(),
+            spans: Vec::new(),
         };
         let mut i0 = 0;
         for i in 1..=m {
@@ -179,20 +205,30 @@ impl Enclosures {
         self.span.push((i0, i1));
         self.terms.resize((b + 1) * self.n, [Iv::ZERO; 9]);
         self.speed.push([Iv::ZERO; 3]);
-        self.done.push(false);
+        self.state.push(NONE);
         for k in i0..i1 {
             self.of[k] = b as u32;
         }
     }
 
-    /// The box of interval `i`, its jets computed.
+    /// The box of interval `i`, with enclosures (its own or its parent's).
     fn box_of(&mut self, pre: &Pre, i: usize) -> usize {
         let b = self.of[i] as usize;
-        if !self.done[b] {
+        if self.state[b] == NONE {
             self.eval(pre, b);
-            self.done[b] = true;
         }
         b
+    }
+
+    /// Computes the own jets of interval `i`'s box where it holds its parent's enclosures:
+    /// true if it did (the enclosures are then the tighter of the two).
+    fn own(&mut self, pre: &Pre, i: usize) -> bool {
+        let b = self.of[i] as usize;
+        let inherited = self.state[b] == INHERITED;
+        if inherited {
+            self.eval(pre, b);
+        }
+        inherited
     }
 
     /// The jets of box `b`.
@@ -230,10 +266,24 @@ impl Enclosures {
         self.pd.eval(&self.model, &self.q, &self.d1, &self.d2);
         self.evals += 1;
         let pad = |x: Iv| x.widen(PAD * x.mag() + 1e-300);
+        // Where the box holds its parent's enclosures, both hold: the intersection.
+        let keep = self.state[b] == INHERITED;
+        let meet = |new: Iv, old: Iv| {
+            if keep {
+                Iv {
+                    lo: new.lo.max(old.lo),
+                    hi: new.hi.min(old.hi),
+                }
+            } else {
+                new
+            }
+        };
+        self.state[b] = OWN;
         if self.torque {
             for j in 0..self.n {
                 let (a, bb, c) = (self.pd.a[j], self.pd.b[j], self.pd.c[j]);
-                self.terms[b * self.n + j] = [
+                let old = self.terms[b * self.n + j];
+                let new = [
                     pad(a.dd() + bb.d().scale(4.0)),
                     pad(bb.dd()),
                     pad(c.dd()),
@@ -244,12 +294,15 @@ impl Enclosures {
                     pad(bb.d()),
                     pad(c.d()),
                 ];
+                self.terms[b * self.n + j] = std::array::from_fn(|k| meet(new[k], old[k]));
             }
         }
         if self.tcp {
             let v = self.pd.tool_velocity;
             let w = v[0].sqr() + v[1].sqr() + v[2].sqr();
-            self.speed[b] = [pad(w.d()), pad(w.dd()), pad(w.v())];
+            let new = [pad(w.d()), pad(w.dd()), pad(w.v())];
+            let old = self.speed[b];
+            self.speed[b] = std::array::from_fn(|k| meet(new[k], old[k]));
         }
     }
 
@@ -268,91 +321,140 @@ impl Enclosures {
         }
         let k = ((len as f64).sqrt().round() as usize).clamp(2, len);
         self.span[b] = (i0, i0 + len / k);
-        self.done[b] = false;
+        // The parts keep the whole's enclosures until they need their own.
+        let from = if self.state[b] == NONE {
+            NONE
+        } else {
+            INHERITED
+        };
+        self.state[b] = from;
         for p in 1..k {
+            let c = self.span.len();
             self.push(i0 + len * p / k, i0 + len * (p + 1) / k);
+            self.state[c] = from;
+            let n = self.n;
+            self.terms.copy_within(b * n..(b + 1) * n, c * n);
+            self.speed[c] = self.speed[b];
         }
         true
     }
 
-    /// The decomposition of interval `i` at (at least) `k + 1` equally spaced points (`fv`:
-    /// the viscous coefficients, zero without friction), computed on first use and kept for
-    /// the later rounds (it depends on the path alone).
-    fn sub(&mut self, pre: &Pre, i: usize, k: usize, fv: &[f64]) -> &Sub {
+    /// Interval `i`'s decomposition, at a resolution of at least `k` (a power of two; the
+    /// points it has are kept), with the ends from the grid points' own.
+    fn sub_at(&mut self, pre: &Pre, i: usize, k: usize) -> usize {
+        let n = self.n;
         let at = self.sub_of[i];
-        if at != u32::MAX && self.subs[at as usize].k >= k {
-            return &self.subs[at as usize];
+        if at == u32::MAX {
+            let len = (k + 1) * n;
+            let mut sb = Sub {
+                k,
+                have: vec![false; k + 1],
+                a: vec![0.0; len],
+                b: vec![0.0; len],
+                c: vec![0.0; len],
+                w: vec![0.0; len],
+            };
+            for (p, e) in [(0, 2 * i), (k, 2 * i + 1)] {
+                let (r, g) = (p * n..(p + 1) * n, e * n..(e + 1) * n);
+                sb.a[r.clone()].copy_from_slice(&pre.ta[g.clone()]);
+                sb.b[r.clone()].copy_from_slice(&pre.tb[g.clone()]);
+                sb.c[r.clone()].copy_from_slice(&pre.tc[g.clone()]);
+                sb.w[r].copy_from_slice(&pre.tv[g]);
+                sb.have[p] = true;
+            }
+            self.sub_of[i] = self.subs.len() as u32;
+            self.subs.push(sb);
+            return self.subs.len() - 1;
         }
+        let sb = &mut self.subs[at as usize];
+        if sb.k < k {
+            // The same points at the finer resolution.
+            let f = k / sb.k;
+            let len = (k + 1) * n;
+            let mut have = vec![false; k + 1];
+            let mut v = [
+                vec![0.0; len],
+                vec![0.0; len],
+                vec![0.0; len],
+                vec![0.0; len],
+            ];
+            for p in 0..=sb.k {
+                if sb.have[p] {
+                    have[p * f] = true;
+                    let (r, g) = (p * f * n..(p * f + 1) * n, p * n..(p + 1) * n);
+                    for (dst, src) in v.iter_mut().zip([&sb.a, &sb.b, &sb.c, &sb.w]) {
+                        dst[r.clone()].copy_from_slice(&src[g.clone()]);
+                    }
+                }
+            }
+            let [a, b, c, w] = v;
+            *sb = Sub {
+                k,
+                have,
+                a,
+                b,
+                c,
+                w,
+            };
+        }
+        at as usize
+    }
+
+    /// Computes point `p` of sub-decomposition `at` of interval `i` (`fv`: the viscous
+    /// coefficients).
+    fn point(&mut self, pre: &Pre, i: usize, at: usize, p: usize, fv: &[f64]) {
         let n = self.n;
         let o = pre.order;
+        let sb = &mut self.subs[at];
+        if sb.have[p] {
+            return;
+        }
         let dl = pre.s[i + 1] - pre.s[i];
-        let len = (k + 1) * n;
-        let mut sb = Sub {
-            k,
-            a: vec![0.0; len],
-            b: vec![0.0; len],
-            c: vec![0.0; len],
-            w: vec![0.0; len],
-        };
         let work = self
             .work
             .get_or_insert_with(|| crate::dynamics::Work::new(&self.model));
-        let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        // The ends are the grid points' decomposition (interval i's own ends).
-        for (p, e) in [(0, 2 * i), (k, 2 * i + 1)] {
-            let (r, g) = (p * n..(p + 1) * n, e * n..(e + 1) * n);
-            sb.a[r.clone()].copy_from_slice(&pre.ta[g.clone()]);
-            sb.b[r.clone()].copy_from_slice(&pre.tb[g.clone()]);
-            sb.c[r.clone()].copy_from_slice(&pre.tc[g.clone()]);
-            sb.w[r].copy_from_slice(&pre.tv[g]);
-        }
-        for p in 1..k {
-            let sg = dl * p as f64 / k as f64;
-            for j in 0..n {
-                let c = &pre.local[(i * n + j) * o..(i * n + j + 1) * o];
-                // Horner for the value and the first two derivatives.
-                let (mut v, mut d, mut dd) = (0.0, 0.0, 0.0);
-                for &cf in c.iter().rev() {
-                    dd = dd * sg + 2.0 * d;
-                    d = d * sg + v;
-                    v = v * sg + cf;
-                }
-                q[j] = v;
-                d1[j] = d;
-                d2[j] = dd;
+        let [q, d1, d2] = &mut self.buf;
+        q.resize(n, 0.0);
+        d1.resize(n, 0.0);
+        d2.resize(n, 0.0);
+        let sg = dl * p as f64 / sb.k as f64;
+        for j in 0..n {
+            let c = &pre.local[(i * n + j) * o..(i * n + j + 1) * o];
+            // Horner for the value and the first two derivatives.
+            let (mut v, mut d, mut dd) = (0.0, 0.0, 0.0);
+            for &cf in c.iter().rev() {
+                dd = dd * sg + 2.0 * d;
+                d = d * sg + v;
+                v = v * sg + cf;
             }
-            let r = p * n..(p + 1) * n;
-            crate::dynamics::decompose_fused(
-                &self.model,
-                work,
-                &q,
-                &d1,
-                &d2,
-                &mut sb.a[r.clone()],
-                &mut sb.b[r.clone()],
-                &mut sb.c[r.clone()],
-            );
-            for j in 0..n {
-                sb.w[p * n + j] = fv[j] * d1[j];
-            }
+            q[j] = v;
+            d1[j] = d;
+            d2[j] = dd;
         }
-        self.points += k - 1;
-        if at == u32::MAX {
-            self.sub_of[i] = self.subs.len() as u32;
-            self.subs.push(sb);
-            self.subs.last().expect("pushed")
-        } else {
-            self.subs[at as usize] = sb;
-            &self.subs[at as usize]
+        let r = p * n..(p + 1) * n;
+        crate::dynamics::decompose_fused(
+            &self.model,
+            work,
+            q,
+            d1,
+            d2,
+            &mut sb.a[r.clone()],
+            &mut sb.b[r.clone()],
+            &mut sb.c[r.clone()],
+        );
+        for j in 0..n {
+            sb.w[p * n + j] = fv[j] * d1[j];
         }
+        sb.have[p] = true;
+        self.points += 1;
     }
 }
 
-/// Bounds of joint `j`'s torque (without Coulomb) on interval `i` at `(x0, u)` from its
-/// `sub.k` sub-intervals: on each, the chord of its exact ends plus `(Δ/k)²/8` times the range
-/// of `f''` (the box's enclosure `t`), and the viscous term's excess over its chord. Also the
-/// smallest and largest of the values at the points (which the torque reaches, up to rounding):
-/// `[lo, hi, lowest value, highest value]`.
+/// Bounds of joint `j`'s torque (without Coulomb) on interval `i` at `(x0, u)` from the
+/// sub-intervals between the points `sub` has: on each, the chord of its exact ends plus
+/// (its length)²/8 times the range of `f''` (the box's enclosure `t`), and the viscous term's
+/// excess over its chord, into `spans`. Also the smallest and largest of the values at the
+/// points (which the torque reaches, up to rounding): `[lo, hi, lowest value, highest value]`.
 #[allow(clippy::too_many_arguments)]
 fn sub_bound(
     sub: &Sub,
@@ -363,6 +465,7 @@ fn sub_bound(
     x0: f64,
     u: f64,
     w3: f64,
+    spans: &mut Vec<(usize, usize, f64, f64)>,
 ) -> [f64; 4] {
     let k = sub.k;
     let h = dl / k as f64;
@@ -379,24 +482,32 @@ fn sub_bound(
         let v = a + b + c + w;
         (v - pad, v + pad)
     };
+    spans.clear();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let (mut xa, mut ea) = (x_at(0), end(0, x_at(0)));
+    let (mut pa, mut xa, mut ea) = (0, x_at(0), end(0, x_at(0)));
     let (mut elo, mut ehi) = (ea.0, ea.1);
-    for p in 0..k {
-        let xb = x_at(p + 1);
-        let eb = end(p + 1, xb);
-        let m = curvature(t, h, u, xa, xb);
+    for pb in 1..=k {
+        if !sub.have[pb] {
+            continue;
+        }
+        let xb = x_at(pb);
+        let eb = end(pb, xb);
+        let hs = h * (pb - pa) as f64;
+        let m = curvature(t, hs, u, xa, xb);
         let (up, down) = ((-m.lo).max(0.0), m.hi.max(0.0));
-        let (wa, wb) = (sub.w[p * n + j], sub.w[(p + 1) * n + j]);
+        let (wa, wb) = (sub.w[pa * n + j], sub.w[pb * n + j]);
         let (vlo, vhi) = if wa != 0.0 || wb != 0.0 {
-            viscous_excess(wa, wb, w3, h, xa, xb)
+            viscous_excess(wa, wb, w3, hs, xa, xb)
         } else {
             (0.0, 0.0)
         };
-        hi = hi.max(ea.1.max(eb.1) + up + vhi);
-        lo = lo.min(ea.0.min(eb.0) - down + vlo);
+        let (sl, sh) = (ea.0.min(eb.0) - down + vlo, ea.1.max(eb.1) + up + vhi);
+        spans.push((pa, pb, sl, sh));
+        hi = hi.max(sh);
+        lo = lo.min(sl);
         ehi = ehi.max(eb.1);
         elo = elo.min(eb.0);
+        pa = pb;
         xa = xb;
         ea = eb;
     }
@@ -448,18 +559,19 @@ fn third(pre: &Pre, i: usize, j: usize, dc: &mut Vec<f64>, roots: &mut Vec<f64>)
     range(&d3, pre.s[i + 1] - pre.s[i], dc, roots).mag()
 }
 
-/// The sub-interval bound of joint `j`'s torque on interval `i` (box `b`, `k` sub-intervals to
-/// start with), grown while the bound still exceeds where its margin counts: `(lo, hi)`
-/// without Coulomb. Out of line: only the intervals near a limit come here.
+/// The sub-interval bound of joint `j`'s torque on interval `i` (box `b`): the interval
+/// halved, then each sub-interval whose bound exceeds where its margin counts halved again,
+/// down to `1/MAX_SUB_ALL` of the interval: `(lo, hi)` without Coulomb. Out of line: only the
+/// intervals near a limit come here.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 fn refine(
     pre: &Pre,
     torque: &crate::Torque,
     enc: &mut Enclosures,
-    [i, j, b, k]: [usize; 4],
+    [i, j, b]: [usize; 3],
     [dl, x0, u, w3]: [f64; 4],
-    [up, down, au, al, fu, fl]: [f64; 6],
+    [au, al, fu, fl]: [f64; 4],
     [over_hi, over_lo]: [bool; 2],
 ) -> (f64, f64) {
     let n = pre.n;
@@ -476,32 +588,59 @@ fn refine(
             .collect();
     }
     let fv = std::mem::take(&mut enc.fv);
-    let mut k = k.min(MAX_SUB);
+    let mut spans = std::mem::take(&mut enc.spans);
+    // The middle first, then only the sub-intervals whose bound is too loose are halved (the
+    // curvature margin of each falls as the square of its length): near the top of the
+    // torque's bump, not where the torque lies well inside the bound anyway.
+    let mut at = enc.sub_at(pre, i, 2);
+    let mid = enc.subs[at].k / 2;
+    enc.point(pre, i, at, mid, &fv);
     let (sl, sh) = loop {
-        enc.sub(pre, i, k, &fv);
-        let sb = &enc.subs[enc.sub_of[i] as usize];
-        let [sl, sh, el, eh] = sub_bound(sb, &enc.terms[b * n + j], n, j, dl, x0, u, w3);
-        // Still over: the points show how far the torque goes. The margin should come
-        // under a quarter of their excess over the limit (the tightening is then
-        // within a quarter of the true one), or half the room they leave.
+        let sb = &enc.subs[at];
+        let [sl, sh, el, eh] =
+            sub_bound(sb, &enc.terms[b * n + j], n, j, dl, x0, u, w3, &mut spans);
+        // The points show how far the torque goes. A bound is taken where it holds the
+        // limit, or where it is within a quarter of their excess over it (the tightening is
+        // then within a quarter of the true one), or within half the room they leave.
         let target = |excess: f64, limit: f64| {
             let t = if excess > 0.0 { 0.25 } else { -0.5 } * excess;
             t.max(REFINE * limit.abs())
         };
-        let mut want = 0.0f64;
-        if over_hi && sh + fu > au {
-            want = want.max((up / target(eh + fu - au, tu)).sqrt());
-        }
-        if over_lo && sl + fl < al {
-            want = want.max((down / target(al - el - fl, tl)).sqrt());
-        }
-        if want <= sb.k as f64 || sb.k >= MAX_SUB_ALL {
+        let acc_hi = if over_hi {
+            (au - fu).max(eh + target(eh + fu - au, tu))
+        } else {
+            f64::INFINITY
+        };
+        let acc_lo = if over_lo {
+            (al - fl).min(el - target(al - el - fl, tl))
+        } else {
+            f64::NEG_INFINITY
+        };
+        if sh <= acc_hi && sl >= acc_lo {
             break (sl, sh);
         }
-        k = (want.ceil() as usize)
-            .next_power_of_two()
-            .clamp(2 * sb.k, MAX_SUB_ALL);
+        let loose = |&(_, _, l, h): &(usize, usize, f64, f64)| h > acc_hi || l < acc_lo;
+        let k = sb.k;
+        if k < MAX_SUB_ALL && spans.iter().any(|s| s.1 - s.0 == 1 && loose(s)) {
+            // A finer resolution, the same points.
+            at = enc.sub_at(pre, i, 2 * k);
+            for s in spans.iter_mut() {
+                s.0 *= 2;
+                s.1 *= 2;
+            }
+        }
+        let mut added = false;
+        for s in &spans {
+            if loose(s) && s.1 - s.0 > 1 {
+                enc.point(pre, i, at, (s.0 + s.1) / 2, &fv);
+                added = true;
+            }
+        }
+        if !added {
+            break (sl, sh);
+        }
     };
+    enc.spans = spans;
     enc.fv = fv;
     (sl, sh)
 }
@@ -600,6 +739,9 @@ pub(crate) fn certify_torque(
                 want = want.max(need(down, l0.min(l1) + vlo + fl - al, tl));
             }
             let k = (want.ceil() as usize).max(2).next_power_of_two();
+            if k > SPLIT_SUB && enc.own(pre, i) {
+                continue;
+            }
             let (b0, b1) = enc.span[b];
             if (k > MAX_SUB || (k > SPLIT_SUB && b1 - b0 >= SPLIT_BOX)) && enc.split(i) {
                 continue;
@@ -608,9 +750,9 @@ pub(crate) fn certify_torque(
                 pre,
                 torque,
                 enc,
-                [i, j, b, k],
+                [i, j, b],
                 [dl, x0, u, w3],
-                [up, down, au, al, fu, fl],
+                [au, al, fu, fl],
                 [over_hi, over_lo],
             );
             break (l.max(sl + fl), h.min(sh + fu));
@@ -730,7 +872,7 @@ pub(crate) fn certify_tcp(
         let m = 0.125 * dl * dl * (-f2.lo).max(0.0);
         // Or the enclosure of x W over the box itself, where that is smaller.
         let top = (g0.max(g1) * (1.0 + 2.0 * PAD) + m).min((w0 * xr).hi) + 1e-24;
-        if top > v2 && m > REFINE * v2 && enc.split(i) {
+        if top > v2 && m > REFINE * v2 && (enc.own(pre, i) || enc.split(i)) {
             continue;
         }
         break top;
@@ -1104,7 +1246,7 @@ mod tests {
     #[test]
     fn box_enclosures_hold_the_derivatives_along_the_path() {
         let mut rng = ChaCha8Rng::seed_from_u64(99);
-        let mut checked = 0;
+        let (mut checked, mut inherited, mut own) = (0, 0, 0);
         for (name, m) in arms() {
             let n = m.dof();
             let path = spline(&mut rng, n, 6, 1.5);
@@ -1128,6 +1270,16 @@ mod tests {
                     enc.split(i);
                 }
                 let bx = enc.box_of(&pre, i);
+                // A cut box holds its parent's enclosures until asked for its own (then the
+                // intersection of both): check either.
+                match enc.state[bx] {
+                    INHERITED if trial % 2 == 0 => {
+                        assert!(enc.own(&pre, i));
+                        own += 1;
+                    }
+                    INHERITED => inherited += 1,
+                    _ => {}
+                }
                 let (i0, i1) = enc.span[bx];
                 let (lo, hi) = (pre.s[i0] + 1.5 * h, pre.s[i1] - 1.5 * h);
                 if hi <= lo {
@@ -1196,6 +1348,9 @@ mod tests {
                 checked += 1;
             }
         }
-        assert!(checked > 600, "{checked}");
+        assert!(
+            checked > 600 && inherited > 50 && own > 50,
+            "{checked} {inherited} {own}"
+        );
     }
 }
