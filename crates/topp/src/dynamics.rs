@@ -186,6 +186,8 @@ pub(crate) struct Work {
     force: Vec<[Lanes; 2]>,
     /// Per joint: gravity in the body frame.
     grav: Vec<[f64; 3]>,
+    /// Per joint: the sine and cosine of its angle.
+    sc: Vec<(f64, f64)>,
     jac: Matrix6xX<f64>,
 }
 
@@ -252,6 +254,7 @@ impl Work {
             rot: vec![([[0.0; 3]; 3], [0.0; 3]); n],
             force: vec![[[[0.0; 2]; 3]; 2]; n],
             grav: vec![[0.0; 3]; n],
+            sc: vec![(0.0, 0.0); n],
             jac: Matrix6xX::zeros(n),
         }
     }
@@ -355,6 +358,14 @@ pub(crate) fn decompose_fused(
 ) {
     let n = model.dof();
     debug_assert_eq!(w.links.len(), n);
+    // One length check each here rather than one per use.
+    let (q, d1, d2) = (&q[..n], &d1[..n], &d2[..n]);
+    let (a, b, c) = (&mut a[..n], &mut b[..n], &mut c[..n]);
+    let links = &w.links[..n];
+    let rots = &mut w.rot[..n];
+    let forces = &mut w.force[..n];
+    let gravs = &mut w.grav[..n];
+    let scs = &mut w.sc[..n];
     // The parent's gravity, angular and linear acceleration per pass, velocities of the `b`
     // pass.
     let mut g = w.g_root;
@@ -362,8 +373,13 @@ pub(crate) fn decompose_fused(
     let mut dv: Lanes = [[0.0; 2]; 3];
     let mut om = [0.0; 3];
     let mut v = [0.0; 3];
+    // The sines and cosines first: a call saves no vector register, so inside the sweep it
+    // would spill the sweep's state.
+    for (sc, &qi) in scs.iter_mut().zip(q) {
+        *sc = qi.sin_cos();
+    }
     for i in 0..n {
-        let l = &w.links[i];
+        let l = &links[i];
         let (r, t) = if l.prismatic {
             let p = &l.rot;
             let t = [
@@ -374,7 +390,7 @@ pub(crate) fn decompose_fused(
             (l.rot, t)
         } else {
             // R = P Rz(q)
-            let (s, co) = q[i].sin_cos();
+            let (s, co) = scs[i];
             let p = &l.rot;
             let mut r = *p;
             for k in 0..3 {
@@ -383,9 +399,9 @@ pub(crate) fn decompose_fused(
             }
             (r, l.pos)
         };
-        w.rot[i] = (r, t);
+        rots[i] = (r, t);
         g = rt_mul(&r, &g);
-        w.grav[i] = g;
+        gravs[i] = g;
         let (qd, qdd) = (d1[i], d2[i]);
         let om_n = rt_mul(&r, &om);
         let v_n = rt_mul(&r, &add(&v, &cross(&om, &t)));
@@ -436,7 +452,7 @@ pub(crate) fn decompose_fused(
             f[k][1] += fl[k];
             m[k][1] += fm[k];
         }
-        w.force[i] = [m, f];
+        forces[i] = [m, f];
         om = om_n;
         v = v_n;
         dw = dw_n;
@@ -449,13 +465,13 @@ pub(crate) fn decompose_fused(
     let mut mass = 0.0;
     let mut mom = [0.0; 3];
     for i in (0..n).rev() {
-        let l = &w.links[i];
-        let [mut m, mut f] = w.force[i];
+        let l = &links[i];
+        let [mut m, mut f] = forces[i];
         add_lanes(&mut m, &fm);
         add_lanes(&mut f, &fl);
         mass += l.mass;
         mom = add(&mom, &l.mc);
-        let g = &w.grav[i];
+        let g = &gravs[i];
         let (tau, tau_g) = if l.prismatic {
             (f[2], -mass * g[2])
         } else {
@@ -465,7 +481,7 @@ pub(crate) fn decompose_fused(
         c[i] = tau_g;
         a[i] = tau[0] + l.armature * d1[i];
         b[i] = tau[1] + l.armature * d2[i];
-        let (r, t) = &w.rot[i];
+        let (r, t) = &rots[i];
         fl = r_lanes(r, &f);
         fm = r_lanes(r, &m);
         add_lanes(&mut fm, &cross_lanes(t, &fl));
