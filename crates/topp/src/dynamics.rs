@@ -21,8 +21,8 @@
 //! The tool-point speed is `|J_v(q) q'| ṡ`, a bound on `x` per grid point.
 
 use crate::error::{Error, Result};
-use soave_robot::nalgebra::{Matrix3, Matrix6xX, Vector3};
-use soave_robot::{jacobian_into, Data, JointKind, Model, Terms};
+use soave_robot::nalgebra::{Matrix3, Vector3};
+use soave_robot::{JointKind, Model, Terms};
 
 /// Torque limits of a robot model along the path: `lower_j ≤ τ_j ≤ upper_j` with `τ` from the
 /// model's inverse dynamics (gravity, armature, and friction when asked).
@@ -173,11 +173,37 @@ struct Link {
     armature: f64,
 }
 
+impl Link {
+    /// The rotation and translation from this body's turned frame to its parent's at the
+    /// joint position `q`, whose sine and cosine are `sc` (unused for a prismatic joint).
+    #[inline(always)]
+    fn place(&self, q: f64, (s, co): (f64, f64)) -> (M3, [f64; 3]) {
+        let p = &self.rot;
+        if self.prismatic {
+            let t = [
+                self.pos[0] + p[0][2] * q,
+                self.pos[1] + p[1][2] * q,
+                self.pos[2] + p[2][2] * q,
+            ];
+            (*p, t)
+        } else {
+            // P Rz(q)
+            let mut r = *p;
+            for k in 0..3 {
+                r[k][0] = co * p[k][0] + s * p[k][1];
+                r[k][1] = co * p[k][1] - s * p[k][0];
+            }
+            (r, self.pos)
+        }
+    }
+}
+
 /// Work buffers for the model evaluations (allocated once per solve) and the model's constants
 /// for the torque sweep.
 pub(crate) struct Work {
-    data: Data,
     links: Vec<Link>,
+    /// The tool point in the last body's turned frame.
+    tcp: [f64; 3],
     /// Gravity in the base frame.
     g_root: [f64; 3],
     /// Per joint: the rotation and translation to the parent at the current point.
@@ -188,7 +214,6 @@ pub(crate) struct Work {
     grav: Vec<[f64; 3]>,
     /// Per joint: the sine and cosine of its angle.
     sc: Vec<(f64, f64)>,
-    jac: Matrix6xX<f64>,
 }
 
 /// A rotation that takes z to the unit vector `e` (the identity for `e = z`).
@@ -247,15 +272,15 @@ impl Work {
             parent = turn;
         }
         let g_root = model.base().rotation.inverse() * model.gravity();
+        let tcp = parent.transpose() * (model.flange() * model.tool()).translation.vector;
         Self {
-            data: model.data(),
             links,
+            tcp: tcp.into(),
             g_root: g_root.into(),
             rot: vec![([[0.0; 3]; 3], [0.0; 3]); n],
             force: vec![[[[0.0; 2]; 3]; 2]; n],
             grav: vec![[0.0; 3]; n],
             sc: vec![(0.0, 0.0); n],
-            jac: Matrix6xX::zeros(n),
         }
     }
 }
@@ -380,25 +405,7 @@ pub(crate) fn decompose_fused(
     }
     for i in 0..n {
         let l = &links[i];
-        let (r, t) = if l.prismatic {
-            let p = &l.rot;
-            let t = [
-                l.pos[0] + p[0][2] * q[i],
-                l.pos[1] + p[1][2] * q[i],
-                l.pos[2] + p[2][2] * q[i],
-            ];
-            (l.rot, t)
-        } else {
-            // R = P Rz(q)
-            let (s, co) = scs[i];
-            let p = &l.rot;
-            let mut r = *p;
-            for k in 0..3 {
-                r[k][0] = co * p[k][0] + s * p[k][1];
-                r[k][1] = co * p[k][1] - s * p[k][0];
-            }
-            (r, l.pos)
-        };
+        let (r, t) = l.place(q[i], scs[i]);
         rots[i] = (r, t);
         g = rt_mul(&r, &g);
         gravs[i] = g;
@@ -494,18 +501,30 @@ pub(crate) fn decompose_fused(
     }
 }
 
-/// `|J_v(q) q'|`: the tool-point speed per unit of path velocity.
+/// `|J_v(q) q'|`: the tool-point speed per unit of path velocity, by the velocity recursion
+/// of the sweep (the tool point moves with the last body's origin plus its angular velocity
+/// crossed with the offset; the length is the same in every frame).
 pub(crate) fn tcp_gain(model: &Model, w: &mut Work, q: &[f64], d1: &[f64]) -> f64 {
-    if jacobian_into(model, &mut w.data, q, &mut w.jac).is_err() {
-        return f64::NAN;
+    let n = model.dof();
+    let (q, d1) = (&q[..n], &d1[..n]);
+    for (sc, &qi) in w.sc.iter_mut().zip(q) {
+        *sc = qi.sin_cos();
     }
-    let mut v = [0.0f64; 3];
-    for (i, &d) in d1.iter().enumerate() {
-        for (r, vr) in v.iter_mut().enumerate() {
-            *vr += w.jac[(r, i)] * d;
+    let mut om = [0.0; 3];
+    let mut v = [0.0; 3];
+    for (((l, &qi), &qd), &sc) in w.links.iter().zip(q).zip(d1).zip(&w.sc) {
+        let (r, t) = l.place(qi, sc);
+        let om_n = rt_mul(&r, &om);
+        v = rt_mul(&r, &add(&v, &cross(&om, &t)));
+        om = om_n;
+        if l.prismatic {
+            v[2] += qd;
+        } else {
+            om[2] += qd;
         }
     }
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+    let u = add(&v, &cross(&om, &w.tcp));
+    (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt()
 }
 
 #[cfg(test)]
@@ -517,7 +536,7 @@ mod tests {
     #[allow(clippy::too_many_arguments)]
     fn decompose(
         model: &Model,
-        w: &mut Work,
+        data: &mut soave_robot::Data,
         q: &[f64],
         d1: &[f64],
         d2: &[f64],
@@ -532,16 +551,16 @@ mod tests {
             friction: false,
             armature: true,
         };
-        if let Ok(t) = rnea_with(model, &mut w.data, q, &z, &z, rigid) {
+        if let Ok(t) = rnea_with(model, data, q, &z, &z, rigid) {
             cz.copy_from_slice(t);
         }
         c.copy_from_slice(&cz);
-        if let Ok(t) = rnea_with(model, &mut w.data, q, &z, d1, rigid) {
+        if let Ok(t) = rnea_with(model, data, q, &z, d1, rigid) {
             for j in 0..a.len() {
                 a[j] = t[j] - cz[j];
             }
         }
-        if let Ok(t) = rnea_with(model, &mut w.data, q, d1, d2, rigid) {
+        if let Ok(t) = rnea_with(model, data, q, d1, d2, rigid) {
             for j in 0..b.len() {
                 b[j] = t[j] - cz[j];
             }
@@ -617,6 +636,7 @@ mod tests {
             let name = m.name().to_string();
             let n = m.dof();
             let mut w = Work::new(&m);
+            let mut data = m.data();
             for _ in 0..200 {
                 let q: Vec<f64> = (0..n).map(|_| 3.0 * rnd()).collect();
                 let d1: Vec<f64> = (0..n).map(|_| 2.0 * rnd()).collect();
@@ -625,7 +645,7 @@ mod tests {
                 let mut f = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
                 {
                     let [a, b, c] = &mut r;
-                    decompose(&m, &mut w, &q, &d1, &d2, a, b, c);
+                    decompose(&m, &mut data, &q, &d1, &d2, a, b, c);
                 }
                 {
                     let [a, b, c] = &mut f;
@@ -637,6 +657,46 @@ mod tests {
                         assert!((r[k][j] - f[k][j]).abs() <= tol, "{name} {k} {j}");
                     }
                 }
+            }
+        }
+    }
+
+    /// The tool-point gain against the Jacobian's `|J_v q'|`, on the arms of [`test_arms`]
+    /// as they are and with a tool (an offset and a turn).
+    #[test]
+    fn the_tool_point_gain_matches_the_jacobian() {
+        let mut state = 5u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut arms = test_arms();
+        for mut m in test_arms() {
+            m.set_tool(
+                soave_robot::pose_from_xyz_rpy([0.03, -0.02, 0.17], [0.3, 0.1, -0.2]).unwrap(),
+            );
+            arms.push(m);
+        }
+        for m in arms {
+            let n = m.dof();
+            let mut w = Work::new(&m);
+            let mut data = m.data();
+            let mut jac = soave_robot::nalgebra::Matrix6xX::zeros(n);
+            for _ in 0..200 {
+                let q: Vec<f64> = (0..n).map(|_| 3.0 * rnd()).collect();
+                let d1: Vec<f64> = (0..n).map(|_| 2.0 * rnd()).collect();
+                soave_robot::jacobian_into(&m, &mut data, &q, &mut jac).unwrap();
+                let v =
+                    jac.fixed_rows::<3>(0) * soave_robot::nalgebra::DVector::from_column_slice(&d1);
+                let want = v.norm();
+                let got = tcp_gain(&m, &mut w, &q, &d1);
+                assert!(
+                    (got - want).abs() <= 1e-12 * (1.0 + want),
+                    "{}: {got} against {want}",
+                    m.name()
+                );
             }
         }
     }
