@@ -366,7 +366,8 @@ fn mul(r: &M3, v: &[f64; 3]) -> [f64; 3] {
 /// `q''`) in one sweep that shares the joint transforms, which cost most of an RNEA. `a` and
 /// `b` are two Newton–Euler passes side by side (`q̈ = q'`; `q̇ = q'` with `q̈ = q''`, both
 /// without gravity): their accelerations and forces obey the same recursion, and only the
-/// second has velocities. The gravity torques `c` come from each subtree's mass and first
+/// second has velocities (in the classical form, with the accelerations of the body origins,
+/// which needs the angular velocity alone). The gravity torques `c` come from each subtree's mass and first
 /// moment of mass about the joint, summed from the tool inwards. The same mechanics as
 /// soave-robot's RNEA (rigid bodies and armature), in the turned frames of [`Link`], so the
 /// same numbers up to rounding (a unit test compares them).
@@ -391,13 +392,12 @@ pub(crate) fn decompose_fused(
     let forces = &mut w.force[..n];
     let gravs = &mut w.grav[..n];
     let scs = &mut w.sc[..n];
-    // The parent's gravity, angular and linear acceleration per pass, velocities of the `b`
-    // pass.
+    // The parent's gravity, its angular acceleration and the acceleration of its origin per
+    // pass, its angular velocity in the `b` pass.
     let mut g = w.g_root;
     let mut dw: Lanes = [[0.0; 2]; 3];
     let mut dv: Lanes = [[0.0; 2]; 3];
     let mut om = [0.0; 3];
-    let mut v = [0.0; 3];
     // The sines and cosines first: a call saves no vector register, so inside the sweep it
     // would spill the sweep's state.
     for (sc, &qi) in scs.iter_mut().zip(q) {
@@ -410,58 +410,50 @@ pub(crate) fn decompose_fused(
         g = rt_mul(&r, &g);
         gravs[i] = g;
         let (qd, qdd) = (d1[i], d2[i]);
-        let om_n = rt_mul(&r, &om);
-        let v_n = rt_mul(&r, &add(&v, &cross(&om, &t)));
-        let mut dw_n = rt_lanes(&r, &dw);
-        // dv + dω × t
+        // The origin's acceleration: dv + dω × t, and ω × (ω × t) in the `b` pass.
         let mut x = cross_lanes(&t, &dw);
+        let wwt = cross(&om, &cross(&om, &t));
         for k in 0..3 {
             for ln in 0..2 {
                 x[k][ln] = dv[k][ln] - x[k][ln];
             }
+            x[k][1] += wwt[k];
         }
         let mut dv_n = rt_lanes(&r, &x);
-        let (om_n, v_n) = if l.prismatic {
+        let mut dw_n = rt_lanes(&r, &dw);
+        let mut om_n = rt_mul(&r, &om);
+        if l.prismatic {
             dv_n[2][0] += qd;
             dv_n[2][1] += qdd;
-            // ω × (q̇ z)
-            dv_n[0][1] += om_n[1] * qd;
-            dv_n[1][1] -= om_n[0] * qd;
-            (om_n, [v_n[0], v_n[1], v_n[2] + qd])
+            // 2 ω × (q̇ z)
+            dv_n[0][1] += 2.0 * om_n[1] * qd;
+            dv_n[1][1] -= 2.0 * om_n[0] * qd;
         } else {
             dw_n[2][0] += qd;
             dw_n[2][1] += qdd;
-            // ω × (q̇ z) and v × (q̇ z)
+            // ω × (q̇ z)
             dw_n[0][1] += om_n[1] * qd;
             dw_n[1][1] -= om_n[0] * qd;
-            dv_n[0][1] += v_n[1] * qd;
-            dv_n[1][1] -= v_n[0] * qd;
-            ([om_n[0], om_n[1], om_n[2] + qd], v_n)
-        };
-        // Body forces: f = m dv + dω × mc, n = I dω + c × f, plus the velocity products of
-        // the `b` pass.
+            om_n[2] += qd;
+        }
+        // Body forces: f = m dv + dω × mc, n = I dω + c × f, plus in the `b` pass
+        // ω × (ω × mc) and ω × I ω.
         let mut f = cross_lanes(&l.mc, &dw_n);
+        let wwc = cross(&om_n, &cross(&om_n, &l.mc));
         for k in 0..3 {
             for ln in 0..2 {
                 f[k][ln] = l.mass * dv_n[k][ln] - f[k][ln];
             }
+            f[k][1] += wwc[k];
         }
         let mut m = r_lanes(&l.inertia, &dw_n);
         add_lanes(&mut m, &cross_lanes(&l.com, &f));
-        let h_lin = add(
-            &[l.mass * v_n[0], l.mass * v_n[1], l.mass * v_n[2]],
-            &cross(&om_n, &l.mc),
-        );
-        let h_ang = add(&mul(&l.inertia, &om_n), &cross(&l.com, &h_lin));
-        let fl = cross(&om_n, &h_lin);
-        let fm = add(&cross(&om_n, &h_ang), &cross(&v_n, &h_lin));
+        let wiw = cross(&om_n, &mul(&l.inertia, &om_n));
         for k in 0..3 {
-            f[k][1] += fl[k];
-            m[k][1] += fm[k];
+            m[k][1] += wiw[k];
         }
         forces[i] = [m, f];
         om = om_n;
-        v = v_n;
         dw = dw_n;
         dv = dv_n;
     }
