@@ -316,6 +316,27 @@ pub fn along<S: Scalar>(axis: &Vector3<f64>, x: S) -> Vec3<S> {
     [x.scale(axis.x), x.scale(axis.y), x.scale(axis.z)]
 }
 
+/// `w × (axis x)` for a constant `axis`, as `(w × axis) x`: three products by `x` instead of
+/// six (two for an axis along `±z`, the common case of DH arms).
+#[must_use]
+pub fn cross_along<S: Scalar>(w: &Vec3<S>, axis: &Vector3<f64>, x: S) -> Vec3<S> {
+    if axis.x == 0.0 && axis.y == 0.0 {
+        [(w[1] * x).scale(axis.z), (w[0] * x).scale(-axis.z), S::ZERO]
+    } else {
+        crossc(w, axis).map(|c| c * x)
+    }
+}
+
+/// `v + axis x` for a constant `axis` (only the third component for an axis along `±z`).
+#[must_use]
+pub fn add_along<S: Scalar>(v: &Vec3<S>, axis: &Vector3<f64>, x: S) -> Vec3<S> {
+    if axis.x == 0.0 && axis.y == 0.0 {
+        [v[0], v[1], v[2] + x.scale(axis.z)]
+    } else {
+        vadd(v, &along(axis, x))
+    }
+}
+
 /// `axis · v` for a constant `axis`.
 #[must_use]
 pub fn cdot<S: Scalar>(axis: &Vector3<f64>, v: &Vec3<S>) -> S {
@@ -821,15 +842,15 @@ impl<S: Scalar> PathDynamics<S> {
             let mut v = r.tmul(&vadd(&v_p, &xp(&w_p)));
             let mut dw = r.tmul(&dw_p);
             let mut dv = r.tmul(&vadd(&dv_p, &xp(&dw_p)));
-            let s_qd = along(&j.axis, d1[i]);
+            let ax = &j.axis;
             if revolute {
                 // (w + s) × s = w × s: the joint's own rate enters once
-                dw = vadd(&vadd(&dw, &along(&j.axis, d2[i])), &cross(&wv, &s_qd));
-                dv = vadd(&dv, &cross(&v, &s_qd));
-                wv = vadd(&wv, &s_qd);
+                dw = vadd(&add_along(&dw, ax, d2[i]), &cross_along(&wv, ax, d1[i]));
+                dv = vadd(&dv, &cross_along(&v, ax, d1[i]));
+                wv = add_along(&wv, ax, d1[i]);
             } else {
-                v = vadd(&v, &s_qd);
-                dv = vadd(&vadd(&dv, &along(&j.axis, d2[i])), &cross(&wv, &s_qd));
+                v = add_along(&v, ax, d1[i]);
+                dv = vadd(&add_along(&dv, ax, d2[i]), &cross_along(&wv, ax, d1[i]));
             }
             let lin = vadd(&v, &crossc(&wv, &com)).map(|x| x.scale(ine.mass));
             let ang = vadd(&cmul(&ine.inertia, &wv), &ccross(&com, &lin));

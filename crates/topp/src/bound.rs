@@ -124,7 +124,7 @@ struct Sub {
 /// finest of the sub-intervals, `1/MAX_SUB_ALL` of the interval, where the box is one
 /// interval and the bound still exceeds a limit it is expected to hold (at rest under gravity
 /// near a limit, on a long interval of a coarse grid).
-const MAX_SUB: usize = 64;
+const MAX_SUB: usize = 128;
 /// The states of a box's enclosures (see [`Enclosures::own`]).
 const NONE: u8 = 0;
 const INHERITED: u8 = 1;
