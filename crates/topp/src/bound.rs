@@ -721,6 +721,12 @@ pub(crate) fn certify_torque(
             }
             let over_hi = h > au && up > REFINE * tu;
             let over_lo = l < al && -down < REFINE * tl;
+            // A box that holds its parent's enclosures computes its own where they leave a
+            // margin over half of REFINE beyond a limit (a smaller one is taken as it is).
+            let near = 0.5 * REFINE;
+            if ((h > au && up > near * tu) || (l < al && -down < near * tl)) && enc.own(pre, i) {
+                continue;
+            }
             if !(over_hi || over_lo) {
                 break (l, h);
             }
@@ -739,9 +745,6 @@ pub(crate) fn certify_torque(
                 want = want.max(need(down, l0.min(l1) + vlo + fl - al, tl));
             }
             let k = (want.ceil() as usize).max(2).next_power_of_two();
-            if k > SPLIT_SUB && enc.own(pre, i) {
-                continue;
-            }
             let (b0, b1) = enc.span[b];
             if (k > MAX_SUB || (k > SPLIT_SUB && b1 - b0 >= SPLIT_BOX)) && enc.split(i) {
                 continue;
