@@ -451,9 +451,10 @@ impl Enclosures {
 }
 
 /// Bounds of joint `j`'s torque (without Coulomb) on interval `i` at `(x0, u)` from the
-/// sub-intervals between the points `sub` has: on each, the chord of its exact ends plus
-/// (its length)²/8 times the range of `f''` (the box's enclosure `t`), and the viscous term's
-/// excess over its chord, into `spans`. Also the smallest and largest of the values at the
+/// sub-intervals between the points `sub` has: on each, the largest value of the chord of its
+/// exact ends plus the bump that (its length)²/8 times the range of `f''` (the box's enclosure
+/// `t`) allows ([`bump`]: lower than the larger end plus the whole margin where the chord is
+/// steep), and the viscous term's excess over its chord, into `spans`. Also the smallest and largest of the values at the
 /// points (which the torque reaches, up to rounding): `[lo, hi, lowest value, highest value]`.
 #[allow(clippy::too_many_arguments)]
 fn sub_bound(
@@ -501,7 +502,7 @@ fn sub_bound(
         } else {
             (0.0, 0.0)
         };
-        let (sl, sh) = (ea.0.min(eb.0) - down + vlo, ea.1.max(eb.1) + up + vhi);
+        let (sl, sh) = (-bump(-ea.0, -eb.0, down) + vlo, bump(ea.1, eb.1, up) + vhi);
         spans.push((pa, pb, sl, sh));
         hi = hi.max(sh);
         lo = lo.min(sl);
@@ -517,6 +518,22 @@ fn sub_bound(
 /// Below this share of a limit a box's curvature margin is taken as it is (the limits of an
 /// interval that exceeds are tightened by it); above, the box is cut first.
 const REFINE: f64 = 2e-4;
+
+/// The largest value over `[0, Δ]` of the chord from `a` to `b` plus `m` times the bump
+/// `4 τ (1 − τ)` (`τ = σ/Δ`, `m ≥ 0`): what a function with those end values (at most) and
+/// `f'' ≥ −8 m / Δ²` can reach. The concave sum peaks inside where the chord rises by at most
+/// `4 m` (at `(a + b)/2 + m + (b − a)²/(16 m)`), at an end otherwise; never above
+/// `max(a, b) + m`, and below it by up to `m` where the chord is steep. Widened by a few ulps
+/// of the magnitudes for rounding.
+fn bump(a: f64, b: f64, m: f64) -> f64 {
+    let d = b - a;
+    if m > 0.0 && d.abs() < 4.0 * m {
+        let v = 0.5 * (a + b) + m + d * d / (16.0 * m);
+        v + 1e-15 * (a.abs() + b.abs() + m)
+    } else {
+        a.max(b)
+    }
+}
 
 /// `Δ²/8` times the range of `f'' = A u + B x + C` over the interval (`x` in `[xa, xb]`).
 fn curvature(t: &[Iv; 9], dl: f64, u: f64, xa: f64, xb: f64) -> Iv {
