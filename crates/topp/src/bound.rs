@@ -1021,6 +1021,39 @@ pub(crate) fn acceleration_margin(pre: &Pre, lim: &crate::Limits, i: usize, out:
     }
 }
 
+/// The enclosures `[a'' + 4 b', b'', c'']` of joint `j`'s torque terms over the box of
+/// interval `i` (its jets computed on first use): what [`certify_torque`]'s curvature margin is
+/// made of, for the solver to leave that margin beforehand (`crate::torque_margins`).
+impl Enclosures {
+    pub(crate) fn curvature_terms(&mut self, pre: &Pre, i: usize, j: usize) -> [Iv; 3] {
+        let b = self.box_of(pre, i);
+        let t = &self.terms[b * self.n + j];
+        [t[0], t[1], t[2]]
+    }
+
+    /// The intervals `[i0, i1)` of the box of interval `i`.
+    pub(crate) fn box_span(&self, i: usize) -> (usize, usize) {
+        self.span[self.of[i] as usize]
+    }
+
+    /// Cuts the box of interval `i` into `k` boxes of about equal length (at most its length).
+    pub(crate) fn cut_into(&mut self, i: usize, k: usize) {
+        let b = self.of[i] as usize;
+        let (i0, i1) = self.span[b];
+        let len = i1 - i0;
+        let k = k.min(len);
+        if k < 2 {
+            return;
+        }
+        // Each part computes its own jets on first use (the solver wants the tighter bound).
+        self.span[b] = (i0, i0 + len / k);
+        self.state[b] = NONE;
+        for p in 1..k {
+            self.push(i0 + len * p / k, i0 + len * (p + 1) / k);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -786,11 +786,159 @@ struct Pre {
     /// Per interval and joint: how much its acceleration limits are narrowed so that the
     /// acceleration between the grid points stays within them (`bound::acceleration_margin`).
     amargin: Vec<f64>,
+    /// Where the torque rows leave the certificate's curvature margin (`torque_margins`).
+    tm: Margins,
+    /// Per interval and joint: whether its torque can come near the upper (bit 0) or lower
+    /// (bit 1) limit (`torque_margins`); per interval a guess of the fastest `x` (the most the
+    /// torque limits and velocity caps allow at `u = 0`, at the faster end).
+    near: Vec<u8>,
+    guess: Vec<f64>,
+}
+
+/// The curvature margins of the torque rows: per box of grid intervals and joint the parts
+/// `max(0, -T0.lo), max(0, T0.hi), max(0, -T1.lo), max(0, T1.hi), max(0, -T2.lo),
+/// max(0, T2.hi)` of the enclosures `T0 ⊇ a'' + 4 b'`, `T1 ⊇ b''`, `T2 ⊇ c''` over the box, the
+/// box of each interval, and per interval and joint the sides that leave one (bit 0: the upper
+/// limit, bit 1: the lower one). Empty: none.
+#[derive(Default)]
+struct Margins {
+    box_of: Vec<u32>,
+    terms: Vec<[f64; 6]>,
+    on: Vec<u8>,
 }
 
 impl Pre {
     fn intervals(&self) -> usize {
         self.s.len() - 1
+    }
+}
+
+/// How far a torque can go on an interval, for `torque_margins`, at each end while the
+/// decomposition there is at hand: with `X` the velocity cap (of the joint that moves fastest
+/// for its limit) and `U` the largest `|u|` the acceleration limits of the joint that moves
+/// fastest allow at `X`, the torque stays within `c + Coulomb ± (|a| U + |fv q'| √X)` plus
+/// `b X` where that raises (lowers) it; a side is near where that comes within 8 times
+/// [`MARGIN_SHARE`] of its limit (the largest margin a side leaves).
+struct Near {
+    /// Per joint: 1 / the velocity limit on each side of `q'`, the acceleration bound, and
+    /// what counts as near each torque limit.
+    inv_v: Vec<[f64; 2]>,
+    acc: Vec<f64>,
+    upper: Vec<f64>,
+    lower: Vec<f64>,
+    tu: Vec<f64>,
+    tl: Vec<f64>,
+    viscous: bool,
+    /// The last end's torque reach per joint (without Coulomb), its guess of x, and whether
+    /// X and U bounded it: an interval's start on the same piece as the previous interval's
+    /// end is the same point.
+    hi: Vec<f64>,
+    lo: Vec<f64>,
+    y: f64,
+    bounded: bool,
+}
+
+impl Near {
+    fn new(lim: &Limits, t: &Torque) -> Self {
+        let n = lim.dof();
+        let share = 8.0 * MARGIN_SHARE;
+        Self {
+            inv_v: (0..n)
+                .map(|j| [1.0 / lim.velocity_upper[j], -1.0 / lim.velocity_lower[j]])
+                .collect(),
+            acc: (0..n)
+                .map(|j| lim.acceleration_upper[j].max(-lim.acceleration_lower[j]))
+                .collect(),
+            upper: (0..n)
+                .map(|j| t.upper[j] - share * t.upper[j].abs())
+                .collect(),
+            lower: (0..n)
+                .map(|j| t.lower[j] + share * t.lower[j].abs())
+                .collect(),
+            tu: t.upper.clone(),
+            tl: t.lower.clone(),
+            viscous: t.friction,
+            hi: vec![0.0; n],
+            lo: vec![0.0; n],
+            y: 0.0,
+            bounded: false,
+        }
+    }
+
+    /// The bits of `Pre::near` and the guess of `Pre::guess` at end `e` (ORed and maxed into
+    /// its interval's).
+    fn end(&mut self, pre: &mut Pre, e: usize, same: bool) {
+        let n = pre.n;
+        let i = e / 2;
+        if !same {
+            self.reach(pre, e);
+        }
+        let (fu, fl) = (&pre.tfu[i * n..(i + 1) * n], &pre.tfl[i * n..(i + 1) * n]);
+        let near = &mut pre.near[i * n..(i + 1) * n];
+        let b = !self.bounded;
+        for j in 0..n {
+            near[j] |= u8::from(b || self.hi[j] + fu[j] >= self.upper[j])
+                | (u8::from(b || self.lo[j] + fl[j] <= self.lower[j]) << 1);
+        }
+        pre.guess[i] = pre.guess[i].max(self.y);
+    }
+
+    /// The reach of each joint's torque at end `e`, and the guess there.
+    fn reach(&mut self, pre: &Pre, e: usize) {
+        let n = pre.n;
+        let i = e / 2;
+        let r = e * n..(e + 1) * n;
+        let (d1, d2) = (&pre.d1[r.clone()], &pre.d2[r.clone()]);
+        // The joints that move fastest, for their velocity limit and outright.
+        let (mut fv, mut fa, mut ja) = (0.0f64, 0.0f64, 0);
+        for j in 0..n {
+            fv = fv.max((d1[j] * self.inv_v[j][usize::from(d1[j] < 0.0)]).abs());
+            if d1[j].abs() > fa {
+                (fa, ja) = (d1[j].abs(), j);
+            }
+        }
+        let x = if fv > 0.0 {
+            let r = 1.0 / fv;
+            r * r
+        } else {
+            f64::INFINITY
+        };
+        // (u, x) within 0 ≤ x ≤ X and joint ja's acceleration limits: a parallelogram, whose
+        // corners are u = ±u0 at x = 0 and u = u1, u2 at x = X.
+        let (u0, u1, u2) = if fa > 0.0 {
+            let (r, q2, acc) = (1.0 / d1[ja], d2[ja] * x, self.acc[ja]);
+            (acc * r.abs(), (acc - q2) * r, (-acc - q2) * r)
+        } else {
+            (f64::INFINITY, 0.0, 0.0)
+        };
+        self.bounded = x.is_finite() && u0.is_finite();
+        let rx = if self.viscous { x.sqrt() } else { 0.0 };
+        let (ta, tb, tc, tv) = (
+            &pre.ta[r.clone()],
+            &pre.tb[r.clone()],
+            &pre.tc[r.clone()],
+            &pre.tv[r],
+        );
+        let (fu, fl) = (&pre.tfu[i * n..(i + 1) * n], &pre.tfl[i * n..(i + 1) * n]);
+        // The guess as a fraction num / den (den > 0), the fastest over the torque limits.
+        let (mut num, mut den) = (x.min(1e300), 1.0f64);
+        for j in 0..n {
+            let (a, b, c) = (ta[j], tb[j], tc[j]);
+            let (f0, f1, f2) = (a.abs() * u0, a * u1 + b * x, a * u2 + b * x);
+            let w = tv[j].abs() * rx;
+            self.hi[j] = c + w + f0.max(f1).max(f2);
+            self.lo[j] = c - w + (-f0).min(f1).min(f2);
+            let room = if b > 0.0 {
+                (self.tu[j] - c - fu[j]).max(0.0)
+            } else {
+                (c + fl[j] - self.tl[j]).max(0.0)
+            };
+            let bb = b.abs();
+            if bb > 0.0 && room * den < num * bb {
+                (num, den) = (room, bb);
+            }
+        }
+        self.y = num / den;
     }
 }
 
@@ -816,6 +964,9 @@ pub(crate) fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
         cap: Vec::new(),
         cap_tag: Vec::new(),
         amargin: Vec::new(),
+        tm: Margins::default(),
+        near: Vec::new(),
+        guess: Vec::new(),
         s,
     };
     let mut q = vec![0.0; 2 * m * n];
@@ -853,6 +1004,9 @@ pub(crate) fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
         let mut w = Work::new(&t.model);
         let fr: Vec<_> = t.model.joints().iter().map(|j| j.friction).collect();
         let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        pre.near = vec![0; m * n];
+        pre.guess = vec![0.0; m];
+        let mut near = Near::new(lim, t);
         for e in 0..2 * m {
             let r = e * n..(e + 1) * n;
             // An interval's start shares the previous interval's end when both lie on one piece.
@@ -895,6 +1049,7 @@ pub(crate) fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
                     }
                 }
             }
+            near.end(&mut pre, e, same);
         }
     }
     if let Some(t) = &lim.tcp_speed {
@@ -1038,14 +1193,23 @@ fn emit(
                 Some(Constraint::new(Kind::Torque, j, false)),
                 Some(Constraint::new(Kind::Torque, j, true)),
             ];
+            let on = if pre.tm.on.is_empty() {
+                0
+            } else {
+                pre.tm.on[i * n + j]
+            };
             for k in 0..2 {
                 let e = (2 * i + k) * n + j;
                 let (a, b, c, w) = (pre.ta[e], pre.tb[e], pre.tc[e], pre.tv[e]);
                 let (fu, fl) = (pre.tfu[i * n + j], pre.tfl[i * n + j]);
                 // The room for `a u + b x` (and the viscous term) over each side.
                 let (rh, rl) = (shrink(t.upper[j] - c - fu), -shrink(c + fl - t.lower[j]));
+                let margin = (on != 0).then(|| {
+                    let g = &pre.tm.terms[pre.tm.box_of[i] as usize * n + j];
+                    (on, g, [a, b, c, w])
+                });
                 if w == 0.0 || y0.is_empty() {
-                    band(k, a, b, rl, rh, tags);
+                    torque_rows(sink, tags, k, dl, a, b, rl, rh, margin);
                     continue;
                 }
                 // Linear bounds of w √y: `up.0 y + up.1` above, `dn.0 y + dn.1` below. A
@@ -1076,8 +1240,8 @@ fn emit(
                 } else {
                     (chord, tangent(v[k]))
                 };
-                band(k, a, b + up.0, -inf, rh - up.1, tags);
-                band(k, a, b + dn.0, rl - dn.1, inf, tags);
+                torque_rows(sink, tags, k, dl, a, b + up.0, -inf, rh - up.1, margin);
+                torque_rows(sink, tags, k, dl, a, b + dn.0, rl - dn.1, inf, margin);
             }
         }
     }
@@ -1090,6 +1254,57 @@ fn emit(
     // 0 ≤ x ≤ BIG and the closing box on u.
     sink(0.0, 1.0, 0.0, BIG, [None, None]);
     sink(1.0, 0.0, -BIG, BIG, [None, None]);
+}
+
+/// The rows `lo ≤ a u + b y ≤ hi` of a joint's torque at end `k` of an interval (`y = x_i +
+/// 2 Δ k u`) in `(u, x_i)`, each side less the curvature margin of `torque_margins` where it
+/// has one: with `d = Δ²/8` and the box's terms, above `d (T0⁻ u⁺ + T0⁺ u⁻ + T1⁻ x̄ + T2⁻)`
+/// (`x̄` the larger `x` of the interval, `u⁻ = max(0, -u)`; the lower side with the signs
+/// swapped), plus the rounding pad of the end value. The margin is convex in `u`: two rows
+/// per side, one exact for each sign of `u`, the other below it there.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn torque_rows(
+    sink: &mut impl FnMut(f64, f64, f64, f64, [Option<Constraint>; 2]),
+    tags: [Option<Constraint>; 2],
+    k: usize,
+    dl: f64,
+    a: f64,
+    b: f64,
+    lo: f64,
+    hi: f64,
+    margin: Option<(u8, &[f64; 6], [f64; 4])>,
+) {
+    let au = a + 2.0 * dl * k as f64 * b;
+    let Some((on, g, [ea, eb, ec, ew])) = margin else {
+        sink(au, b, lo, hi, tags);
+        return;
+    };
+    let inf = f64::INFINITY;
+    let d = 0.125 * dl * dl * (1.0 + 1e-9);
+    // The certificate pads an end value by PAD of its terms' magnitudes and 1e-10 (twice
+    // here, for the solver's own tolerance); |w| √y ≤ |w| (1 + y) / 2.
+    const P: f64 = 2.0 * soave_robot::interval::PAD;
+    let (pa, pb, pc) = (
+        P * ea.abs(),
+        P * (eb.abs() + 0.5 * ew.abs()),
+        P * (ec.abs() + 0.5 * ew.abs()) + 2e-10,
+    );
+    let two = 2.0 * dl;
+    if on & 1 != 0 && hi.is_finite() {
+        let (p, q, r, c) = (d * g[0] + pa, d * g[1] + pa, d * g[2] + pb, d * g[4] + pc);
+        sink(au + p + two * r, b + r, -inf, hi - c, tags);
+        sink(au - q, b + r, -inf, hi - c, tags);
+    } else {
+        sink(au, b, -inf, hi, tags);
+    }
+    if on & 2 != 0 && lo.is_finite() {
+        let (p, q, r, c) = (d * g[1] + pa, d * g[0] + pa, d * g[3] + pb, d * g[5] + pc);
+        sink(au - p - two * r, b - r, lo + c, inf, tags);
+        sink(au + q, b - r, lo + c, inf, tags);
+    } else {
+        sink(au, b, lo, inf, tags);
+    }
 }
 
 fn describe(tags: &[Constraint]) -> String {
@@ -1747,6 +1962,87 @@ mod tests {
         assert!(some > 1000 && none > 100, "{some} {none}");
     }
 
+    /// Every (u, x) that keeps a torque's rows with their curvature margins keeps the
+    /// certificate's bound at that end (end value, rounding pad and curvature margin over the
+    /// interval, as `bound::certify_torque` computes them) within the limit, on both sides, for
+    /// either sign of u, and the rows without a margin are the plain ones.
+    #[test]
+    fn margin_rows_imply_the_certificate_bound() {
+        use soave_robot::interval::{Iv, PAD};
+        let mut state = 7u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut tight, mut checked) = (0, 0);
+        for case in 0..4000 {
+            let dl = 10f64.powf(-1.0 - 3.0 * rnd().abs());
+            let g = [(); 6].map(|()| rnd().abs() * 10f64.powf(3.0 + 3.0 * rnd()));
+            let (a, b, c) = (3.0 * rnd(), 2.0 * rnd(), 20.0 * rnd());
+            let (hi, lo) = (30.0 + 5.0 * rnd(), -30.0 + 5.0 * rnd());
+            let (rh, rl) = (hi - c, lo - c);
+            let k = case % 2;
+            let on = 1 + (case / 2) % 3;
+            let mut rows = Vec::new();
+            torque_rows(
+                &mut |ra, rb, l, h, _| rows.push((ra, rb, l, h)),
+                [None, None],
+                k,
+                dl,
+                a,
+                b,
+                rl,
+                rh,
+                Some((on as u8, &g, [a, b, c, 0.0])),
+            );
+            let (t0, t1, t2) = (
+                Iv {
+                    lo: -g[0],
+                    hi: g[1],
+                },
+                Iv {
+                    lo: -g[2],
+                    hi: g[3],
+                },
+                Iv {
+                    lo: -g[4],
+                    hi: g[5],
+                },
+            );
+            for _ in 0..20 {
+                let (u, x) = (20.0 * rnd(), 2.0 * rnd().abs());
+                let x1 = x + 2.0 * dl * u;
+                if x1 < 0.0
+                    || !rows.iter().all(|r| {
+                        let v = r.0 * u + r.1 * x;
+                        v <= r.3 && v >= r.2
+                    })
+                {
+                    continue;
+                }
+                checked += 1;
+                let y = x + 2.0 * dl * k as f64 * u;
+                let f = a * u + b * y;
+                let pad = PAD * ((a * u).abs() + (b * y).abs() + c.abs()) + 1e-10;
+                let m = (t0.scale(u) + t1 * Iv::hull(x, x1) + t2).scale(0.125 * dl * dl);
+                if on & 1 != 0 {
+                    assert!(f + pad + (-m.lo).max(0.0) <= rh, "case {case} upper");
+                    tight += usize::from(f + pad + (-m.lo).max(0.0) > rh - 0.05 * (hi - c).abs());
+                } else {
+                    assert!(f <= rh);
+                }
+                if on & 2 != 0 {
+                    assert!(f - pad - m.hi.max(0.0) >= rl, "case {case} lower");
+                } else {
+                    assert!(f >= rl);
+                }
+            }
+        }
+        assert!(checked > 20000 && tight > 100, "{checked} {tight}");
+    }
+
     /// The closed form for cubics against the general root finder.
     #[test]
     fn cubic_extremes_match_the_general_ones() {
@@ -1999,7 +2295,7 @@ pub fn parameterize(
     s.sort_by(f64::total_cmp);
     s.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * len);
     *s.last_mut().expect("non-empty") = s1;
-    let pre = precompute(path, s, limits);
+    let mut pre = precompute(path, s, limits);
     let m = pre.intervals();
     let mut sc = limits.interval_scales(&pre.s);
     let (xs, xe) = (options.start_speed.powi(2), options.end_speed.powi(2));
@@ -2023,6 +2319,9 @@ pub fn parameterize(
         .torque
         .as_ref()
         .map(|t| bound::Enclosures::new(&pre, &t.model, true, same));
+    if let (Some(t), Some(w)) = (&limits.torque, tw.as_mut()) {
+        pre.tm = torque_margins(&pre, t, w);
+    }
     let mut cw = if same {
         None
     } else {
@@ -2137,6 +2436,9 @@ pub fn parameterize(
                     }
                     pre.cap = Vec::new();
                     pre.cap_tag = Vec::new();
+                    pre.tm = Margins::default();
+                    pre.near = Vec::new();
+                    pre.guess = Vec::new();
                     p.torque_peak = Some(TorqueRange::new(RangeWork {
                         x: p.x.clone(),
                         u: p.u.clone(),
@@ -2173,6 +2475,144 @@ pub fn parameterize(
          finer grid (grid = {})",
         options.grid
     )))
+}
+
+/// The share of a torque limit up to which the solver leaves the certificate's curvature
+/// margin beforehand (`torque_margins`); a larger one is left to the certificate, which
+/// refines such an interval (sub-intervals) and tightens it by less.
+const MARGIN_SHARE: f64 = 5e-4;
+
+/// Where the torque rows leave the certificate's curvature margin, so that the first solution
+/// already holds the torque between the grid points (the certificate still decides). On
+/// interval `i` the certificate bounds joint `j`'s torque by its larger end value (padded for
+/// rounding) plus `Δ²/8 max(0, -(T0 u + T1 x + T2).lo)` over the interval (the lower side with
+/// `.hi`), the `T` enclosures over the interval's box ([`bound::Enclosures`]); bounding each
+/// term apart gives a margin linear in `x` and, for each sign of `u`, in `u` (`torque_rows`).
+///
+/// A side leaves it where it can bind and the margin is small: where its torque can come near
+/// the limit (`Pre::near`, see [`Near`]) and where the margin at a guess of the speed
+/// (`Pre::guess`) is at most [`MARGIN_SHARE`] of the limit (twice that in a box that is not
+/// cut further, 8 times where fewer than an eighth of a long box's intervals are over it:
+/// another round would cost more than their tightening). Where a quarter of a long box's
+/// intervals would leave one but for a margin over that share, the box is cut first (into up
+/// to 8 boxes of at least 16 intervals: a box's jets cost about as much as another round on 16
+/// intervals; into at least 4, fewer narrow too little).
+fn torque_margins(pre: &Pre, t: &Torque, enc: &mut bound::Enclosures) -> Margins {
+    let n = pre.n;
+    let m = pre.intervals();
+    // Per joint and side: 1 / (the share of the limit) (0: no limit), and a rounding pad.
+    let inv: Vec<[f64; 2]> = (0..n)
+        .map(|j| {
+            [t.upper[j], t.lower[j]].map(|l| {
+                if l.is_finite() {
+                    1.0 / (MARGIN_SHARE * l.abs())
+                } else {
+                    0.0
+                }
+            })
+        })
+        .collect();
+    let pad: Vec<[f64; 2]> = (0..n)
+        .map(|j| {
+            [t.upper[j], t.lower[j]].map(|l| 4.0 * soave_robot::interval::PAD * l.abs() + 2e-10)
+        })
+        .collect();
+    // Interval i with its box's terms `g` (per joint): into `on` the sides that leave a
+    // margin (bits), and the largest excess over the share among those that can bind but are
+    // over it.
+    let flags = |i: usize, g: &[[f64; 6]], allow: f64, on: &mut [u8]| -> f64 {
+        let dl = pre.s[i + 1] - pre.s[i];
+        let d = 0.125 * dl * dl;
+        let x = pre.guess[i];
+        let mut worst = 0.0f64;
+        for j in 0..n {
+            let near = pre.near[i * n + j];
+            on[j] = 0;
+            for s in 0..2 {
+                if near & (1 << s) == 0 || inv[j][s] == 0.0 {
+                    continue;
+                }
+                let over = (d * (g[j][2 + s] * x + g[j][4 + s]) + pad[j][s]) * inv[j][s];
+                if over <= allow {
+                    on[j] |= 1 << s;
+                } else {
+                    worst = worst.max(over);
+                }
+            }
+        }
+        worst
+    };
+    let parts = |v: [soave_robot::interval::Iv; 3]| {
+        let [t0, t1, t2] = v;
+        [
+            (-t0.lo).max(0.0),
+            t0.hi.max(0.0),
+            (-t1.lo).max(0.0),
+            t1.hi.max(0.0),
+            (-t2.lo).max(0.0),
+            t2.hi.max(0.0),
+        ]
+    };
+    let mut tm = Margins {
+        box_of: vec![0; m],
+        terms: Vec::new(),
+        on: vec![0; m * n],
+    };
+    let mut i = 0;
+    while i < m {
+        let (i0, i1) = enc.box_span(i);
+        let b = tm.terms.len() / n;
+        for j in 0..n {
+            tm.terms.push(parts(enc.curvature_terms(pre, i0, j)));
+        }
+        // Whether to cut the box: from up to 64 of its intervals.
+        let len = i1 - i0;
+        let mut row = vec![0u8; n];
+        let cut = if len >= 32 {
+            let step = len.div_ceil(64);
+            let (mut worst, mut count, mut seen) = (0.0f64, 0, 0);
+            for k in (i0..i1).step_by(step) {
+                seen += 1;
+                let w = flags(k, &tm.terms[b * n..], 1.0, &mut row);
+                if w > 1.0 {
+                    count += 1;
+                    worst = worst.max(w);
+                }
+            }
+            // A cut into fewer than 4 (a box under 64 intervals) narrows too little.
+            let k = (worst.powf(0.6).ceil() as usize).clamp(2, 8).min(len / 16);
+            if 4 * count >= seen && k >= 4.min(worst.powf(0.6).ceil() as usize) {
+                Ok(k)
+            } else {
+                Err(8 * count < seen)
+            }
+        } else {
+            Ok(0)
+        };
+        // How far over the share a side may be and still leave its margin: up to twice where
+        // the box is not cut further, 8 times where few intervals of a long box are over
+        // (another round would cost more than their tightening).
+        let allow = match cut {
+            Ok(k) if k >= 2 => {
+                tm.terms.truncate(b * n);
+                enc.cut_into(i0, k);
+                continue;
+            }
+            Ok(_) => 2.0,
+            Err(true) => 8.0,
+            Err(false) => 1.0,
+        };
+        for k in i0..i1 {
+            tm.box_of[k] = b as u32;
+            let (g, on) = (
+                &tm.terms[b * n..(b + 1) * n],
+                &mut tm.on[k * n..(k + 1) * n],
+            );
+            flags(k, g, allow, on);
+        }
+        i = i1;
+    }
+    tm
 }
 
 /// The grid points' `x` that the tangent points `y0` stand for, times `f`.

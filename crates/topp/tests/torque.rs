@@ -425,3 +425,131 @@ fn gravity_plus_coulomb_over_a_torque_limit_names_the_joint_the_terms_and_the_li
     let (worst, _) = torque_excess(&p, &m, &t.lower, &t.upper, &ts);
     assert!(worst <= 1e-9, "torque excess {worst:e}");
 }
+
+/// The PUMA 560 problem of bench/bench_topp.py whose torque limits bind (25 % of effort,
+/// 4 rad/s, 40 rad/s²): on fine grids the torque rows leave the certificate's curvature margin
+/// beforehand, so the first solution holds (one round; two before) and is no slower (the
+/// durations before: 5.31202 s at 3000 intervals, 5.30389 s at 10 000). With friction the
+/// viscous rows leave it too; every torque stays within its limit at 1 kHz and random times.
+#[test]
+fn on_fine_grids_the_first_solution_holds_the_torque() {
+    let w: [[f64; 6]; 8] = [
+        [
+            0.05132577114015047,
+            0.24922043281519102,
+            -0.06973968642659045,
+            -0.7122049378927708,
+            0.06902166148812627,
+            -0.741512927806107,
+        ],
+        [
+            -0.5242905632595559,
+            0.6088357252598258,
+            0.12401226415491395,
+            0.8729329817001326,
+            0.7328933301742122,
+            -0.6039056083052668,
+        ],
+        [
+            -0.7443422110043033,
+            1.1615893965412127,
+            0.4079931982709568,
+            -0.5270812080509079,
+            -0.710608237741917,
+            0.30015524508589,
+        ],
+        [
+            0.36625035806893425,
+            0.9571380689963156,
+            1.1394330736972005,
+            -0.8305623131947093,
+            0.4778142608882512,
+            -0.12662052746155017,
+        ],
+        [
+            -1.1579682981489492,
+            -0.5015402265740566,
+            -0.2850321337658882,
+            -0.4295330108671166,
+            1.0621072032277763,
+            0.4864007340843022,
+        ],
+        [
+            -0.872519235247434,
+            -0.37629822368182286,
+            0.7487870462295292,
+            -0.8436143987392641,
+            -1.0576183403804016,
+            -0.4454000779448132,
+        ],
+        [
+            -0.19162451244312662,
+            0.7392424993588065,
+            -1.1771817932400293,
+            -0.11019890818745126,
+            0.1408487652785415,
+            -1.1930672788528092,
+        ],
+        [
+            -0.48538183371366406,
+            -1.0708821387912628,
+            0.16240500922125034,
+            1.057339559127483,
+            0.5382569202367353,
+            0.855307415958168,
+        ],
+    ];
+    let way: Vec<Vec<f64>> = (0..6).map(|j| (0..8).map(|i| w[i][j]).collect()).collect();
+    let path = spline(&way);
+    let m = builtin("puma560").unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    // With friction, 35 % (joint 0's Coulomb friction is over 25 % of its effort).
+    for (grid, friction, share, before) in [
+        (3000, false, 0.25, 5.31202),
+        (10_000, false, 0.25, 5.30389),
+        (3000, true, 0.35, 0.0),
+    ] {
+        let hi: Vec<f64> = m.effort_limits().iter().map(|e| share * e).collect();
+        let lo: Vec<f64> = hi.iter().map(|h| -h).collect();
+        let lim = Limits::symmetric(&[4.0; 6], &[40.0; 6])
+            .unwrap()
+            .with_torque(Torque::new(m.clone(), &lo, &hi, friction).unwrap());
+        let p = parameterize(
+            &path,
+            &lim,
+            &Options {
+                grid,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        if !friction {
+            assert_eq!(p.rounds(), 1, "grid {grid}");
+            assert!(p.duration() <= before, "grid {grid}: {} s", p.duration());
+        }
+        let ts = times(&p, &mut rng);
+        // The torque the limits are on: with the model's friction or without it.
+        let terms = soave_robot::Terms {
+            gravity: true,
+            friction,
+            armature: true,
+        };
+        let mut d = m.data();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+        let (mut worst, mut reach) = (f64::NEG_INFINITY, 0.0f64);
+        for &t in &ts {
+            p.eval_into(t, &mut q, &mut qd, &mut qdd);
+            let tau = soave_robot::rnea_with(&m, &mut d, &q, &qd, &qdd, terms).unwrap();
+            for j in 0..6 {
+                let r = (tau[j] / hi[j]).max(tau[j] / lo[j]);
+                worst = worst.max(r - 1.0);
+                reach = reach.max(r);
+            }
+        }
+        assert!(worst <= 1e-9, "grid {grid}: torque excess {worst:e}");
+        assert!(
+            reach > 0.999,
+            "grid {grid}: the torque does not bind ({reach})"
+        );
+    }
+}
