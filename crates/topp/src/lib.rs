@@ -839,9 +839,9 @@ struct Near {
 }
 
 impl Near {
-    fn new(lim: &Limits, t: &Torque) -> Self {
+    fn new(lim: &Limits, t: &Torque, wide: bool) -> Self {
         let n = lim.dof();
-        let share = 8.0 * MARGIN_SHARE;
+        let share = 8.0 * MARGIN_SHARE + if wide { 0.02 } else { 0.0 };
         Self {
             inv_v: (0..n)
                 .map(|j| [1.0 / lim.velocity_upper[j], -1.0 / lim.velocity_lower[j]])
@@ -1006,7 +1006,10 @@ pub(crate) fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
         let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         pre.near = vec![0; m * n];
         pre.guess = vec![0.0; m];
-        let mut near = Near::new(lim, t);
+        // On fine grids the reach is taken at every `stride`-th point only (the torque changes
+        // little over a few intervals there), with a wider allowance.
+        let stride = (m / 1000).max(1);
+        let mut near = Near::new(lim, t, stride > 1);
         for e in 0..2 * m {
             let r = e * n..(e + 1) * n;
             // An interval's start shares the previous interval's end when both lie on one piece.
@@ -1049,7 +1052,17 @@ pub(crate) fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
                     }
                 }
             }
-            near.end(&mut pre, e, same);
+            if stride == 1 {
+                near.end(&mut pre, e, same);
+            }
+        }
+        if stride > 1 {
+            for i in (0..m).step_by(stride) {
+                near.reach(&pre, 2 * i);
+                for k in i..(i + stride).min(m) {
+                    near.end(&mut pre, 2 * k, true);
+                }
+            }
         }
     }
     if let Some(t) = &lim.tcp_speed {
