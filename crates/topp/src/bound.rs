@@ -132,8 +132,12 @@ const OWN: u8 = 2;
 const MAX_SUB_ALL: usize = 1024;
 /// A box of at least `SPLIT_BOX` intervals is cut rather than an interval of it cut into
 /// more than `SPLIT_SUB` sub-intervals (a box's jets cost about as much as 18 point
-/// decompositions, and a box's enclosure narrows much faster than its length).
-const SPLIT_SUB: usize = 2;
+/// decompositions, and a box's enclosure narrows much faster than its length). Four, not
+/// two: where the torque rows leave the curvature margin, the intervals that still exceed a
+/// limit are few and scattered over their boxes, and the halving spends fewer of its points
+/// on them than a cut spends on jets (the binding PUMA 560 problem at 1000 points: 60 jet
+/// evaluations and 111 points instead of 73 and 51).
+const SPLIT_SUB: usize = 4;
 const SPLIT_BOX: usize = 8;
 
 /// The exact range of the polynomial `c` (ascending) over `[0, l]`: its ends and the roots of
