@@ -992,13 +992,16 @@ pub(crate) fn precompute(path: &JointPath, s: Vec<f64>, lim: &Limits) -> Pre {
         pre.tv = vec![0.0; len];
         pre.tfu = vec![0.0; m * n];
         pre.tfl = vec![0.0; m * n];
-        let mut roots = Vec::new();
-        for i in 0..m {
-            for j in 0..n {
-                let (pos, neg) = signs_on(&pre, i, j, &mut roots);
-                let (fu, fl) = coulomb_envelope(t, j, pos, neg);
-                pre.tfu[i * n + j] = fu;
-                pre.tfl[i * n + j] = fl;
+        // Without friction the Coulomb envelope is 0 (as filled): no signs of q' to find.
+        if t.friction {
+            let mut roots = Vec::new();
+            for i in 0..m {
+                for j in 0..n {
+                    let (pos, neg) = signs_on(&pre, i, j, &mut roots);
+                    let (fu, fl) = coulomb_envelope(t, j, pos, neg);
+                    pre.tfu[i * n + j] = fu;
+                    pre.tfl[i * n + j] = fl;
+                }
             }
         }
         let mut w = Work::new(&t.model);
