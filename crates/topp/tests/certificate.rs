@@ -98,6 +98,18 @@ const RIGID: Terms = Terms {
     armature: true,
 };
 
+/// 1 kHz, 3000 random times, and the two sides of every grid point.
+fn times(p: &Parameterization, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let t = p.duration();
+    let k = (t * 1000.0).ceil() as usize;
+    let mut ts: Vec<f64> = (0..=k).map(|i| (i as f64 * 1e-3).min(t)).collect();
+    ts.extend((0..3000).map(|_| rng.random_range(0.0..=t)));
+    for &g in p.times() {
+        ts.extend([(g - 1e-9).max(0.0), (g + 1e-9).min(t)]);
+    }
+    ts
+}
+
 /// The torque range along a result at 1 kHz and 3000 random times, and the largest ratio to
 /// the limits.
 fn sampled(
@@ -110,14 +122,7 @@ fn sampled(
     let mut d = m.data();
     let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let (mut lo, mut hi) = (vec![f64::INFINITY; n], vec![f64::NEG_INFINITY; n]);
-    let t = p.duration();
-    let k = (t * 1000.0).ceil() as usize;
-    let mut ts: Vec<f64> = (0..=k).map(|i| (i as f64 * 1e-3).min(t)).collect();
-    ts.extend((0..3000).map(|_| rng.random_range(0.0..=t)));
-    // And next to the grid points, on both sides.
-    for &g in p.times() {
-        ts.extend([(g - 1e-9).max(0.0), (g + 1e-9).min(t)]);
-    }
+    let ts = times(p, rng);
     let mut worst = 0.0f64;
     for &time in &ts {
         p.eval_into(time, &mut q, &mut qd, &mut qdd);
@@ -239,5 +244,66 @@ fn binding_torque_limits_slow_the_motion_and_hold() {
         assert!(p.duration() <= most * fine, "grid {grid}: {}", p.duration());
         let (_, _, worst) = sampled(&p, &m, &tau, &mut rng);
         assert!(worst <= 1.0 + 1e-9 && worst > 0.999, "grid {grid}: {worst}");
+    }
+}
+
+/// The PUMA 560 problem of bench/bench_topp.py whose torque limits bind (25 % of effort,
+/// 4 rad/s, 40 rad/s²): on fine grids the torque rows leave the certificate's curvature margin
+/// beforehand, so the first solution holds (one round; two before) and is no slower (the
+/// durations before: 5.31202 s at 3000 intervals, 5.30389 s at 10 000). With friction the
+/// viscous rows leave it too; every torque stays within its limit at 1 kHz and random times.
+#[test]
+fn on_fine_grids_the_first_solution_holds_the_torque() {
+    let path = spline(&BENCH);
+    let m = builtin("puma560").unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    // With friction, 35 % (joint 0's Coulomb friction is over 25 % of its effort).
+    for (grid, friction, share, before) in [
+        (3000, false, 0.25, 5.31202),
+        (10_000, false, 0.25, 5.30389),
+        (3000, true, 0.35, 0.0),
+    ] {
+        let hi: Vec<f64> = m.effort_limits().iter().map(|e| share * e).collect();
+        let lo: Vec<f64> = hi.iter().map(|h| -h).collect();
+        let lim = Limits::symmetric(&[4.0; 6], &[40.0; 6])
+            .unwrap()
+            .with_torque(Torque::new(m.clone(), &lo, &hi, friction).unwrap());
+        let p = parameterize(
+            &path,
+            &lim,
+            &Options {
+                grid,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        if !friction {
+            assert_eq!(p.rounds(), 1, "grid {grid}");
+            assert!(p.duration() <= before, "grid {grid}: {} s", p.duration());
+        }
+        let ts = times(&p, &mut rng);
+        // The torque the limits are on: with the model's friction or without it.
+        let terms = soave_robot::Terms {
+            gravity: true,
+            friction,
+            armature: true,
+        };
+        let mut d = m.data();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+        let (mut worst, mut reach) = (f64::NEG_INFINITY, 0.0f64);
+        for &t in &ts {
+            p.eval_into(t, &mut q, &mut qd, &mut qdd);
+            let tau = soave_robot::rnea_with(&m, &mut d, &q, &qd, &qdd, terms).unwrap();
+            for j in 0..6 {
+                let r = (tau[j] / hi[j]).max(tau[j] / lo[j]);
+                worst = worst.max(r - 1.0);
+                reach = reach.max(r);
+            }
+        }
+        assert!(worst <= 1e-9, "grid {grid}: torque excess {worst:e}");
+        assert!(
+            reach > 0.999,
+            "grid {grid}: the torque does not bind ({reach})"
+        );
     }
 }
