@@ -617,13 +617,7 @@ mod tests {
     /// [`test_arms`].
     #[test]
     fn the_fused_decomposition_matches_three_rnea_calls() {
-        let mut state = 3u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::test_rnd(3);
         for m in test_arms() {
             let name = m.name().to_string();
             let n = m.dof();
@@ -657,13 +651,7 @@ mod tests {
     /// as they are and with a tool (an offset and a turn).
     #[test]
     fn the_tool_point_gain_matches_the_jacobian() {
-        let mut state = 5u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::test_rnd(5);
         let mut arms = test_arms();
         for mut m in test_arms() {
             m.set_tool(

@@ -1609,13 +1609,7 @@ mod tests {
     #[test]
     fn poly_range_is_sound_and_tight() {
         let mut tmp = Vec::new();
-        let mut state = 7u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::test_rnd(7);
         for deg in 1..=6usize {
             for _ in 0..300 {
                 let c: Vec<f64> = (0..deg).map(|_| 3.0 * rnd()).collect();

@@ -1896,6 +1896,19 @@ fn roots_into(c: &[f64], l: f64, out: &mut Vec<f64>) {
     out.retain(|r| *r > 0.0 && *r < l);
 }
 
+/// The unit tests' seeded uniform numbers in [-1, 1) (a linear congruential generator: the
+/// same sequence for a seed on every machine, no dependency in the library's tests).
+#[cfg(test)]
+pub(crate) fn test_rnd(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1903,13 +1916,7 @@ mod tests {
     /// The Newton projection against all pairs, on random polygons (feasible and empty ones).
     #[test]
     fn x_range_matches_the_pairs() {
-        let mut state = 99u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::test_rnd(99);
         let (mut some, mut none) = (0, 0);
         let mut r = Rows::default();
         for case in 0..20000 {
@@ -1985,13 +1992,7 @@ mod tests {
     #[test]
     fn margin_rows_imply_the_certificate_bound() {
         use soave_robot::interval::{Iv, PAD};
-        let mut state = 7u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::test_rnd(7);
         let (mut tight, mut checked) = (0, 0);
         for case in 0..4000 {
             let dl = 10f64.powf(-1.0 - 3.0 * rnd().abs());
@@ -2062,13 +2063,7 @@ mod tests {
     /// The closed form for cubics against the general root finder.
     #[test]
     fn cubic_extremes_match_the_general_ones() {
-        let mut state = 5u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::test_rnd(5);
         let mut b = CertBuf::default();
         for _ in 0..20000 {
             let p = [rnd(), rnd() * 3.0, rnd() * 10.0, rnd() * 30.0];

@@ -268,15 +268,7 @@ fn on_fine_grids_the_first_solution_holds_the_torque() {
         let lim = Limits::symmetric(&[4.0; 6], &[40.0; 6])
             .unwrap()
             .with_torque(Torque::new(m.clone(), &lo, &hi, friction).unwrap());
-        let p = parameterize(
-            &path,
-            &lim,
-            &Options {
-                grid,
-                ..Options::default()
-            },
-        )
-        .unwrap();
+        let p = solve(&path, &lim, grid);
         if !friction {
             assert_eq!(p.rounds(), 1, "grid {grid}");
             assert!(p.duration() <= before, "grid {grid}: {} s", p.duration());
